@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: MIT
+// tilth: runs scene files.
+//   tilth run SCENE.yaml --out DIR [--set key.path=value]... [--threads N] [--seed S]
+//   tilth plugins            lists the contact models and geometry kinds that can be found
+#include <fmt/format.h>
+#include <fmt/os.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "tilth/error.hpp"
+#include "tilth/scene.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* usage = R"(usage:
+  tilth run SCENE.yaml --out DIR [--set key.path=value]... [--threads N] [--seed S]
+  tilth plugins [--load FILE]...
+)";
+
+int usage_error(const std::string& message) {
+  fmt::print(stderr, "tilth: {}\n{}", message, usage);
+  return 2;
+}
+
+std::uint64_t parse_count(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  unsigned long long value = 0;
+  try {
+    value = std::stoull(text, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || text[0] == '-') throw tilth::Error(fmt::format("{} expects a whole number, got '{}'", option, text));
+  return value;
+}
+
+int run_command(const std::vector<std::string>& args) {
+  std::string scene_file;
+  fs::path out;
+  tilth::SceneOptions options;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& arg = args[k];
+    auto value = [&]() -> const std::string& {
+      if (k + 1 >= args.size()) throw tilth::Error(fmt::format("{} needs a value", arg));
+      return args[++k];
+    };
+    if (arg == "--out") out = value();
+    else if (arg == "--set") options.set.push_back(value());
+    else if (arg == "--threads") options.threads = static_cast<int>(parse_count(arg, value()));
+    else if (arg == "--seed") options.seed = parse_count(arg, value());
+    else if (!arg.empty() && arg[0] == '-') return usage_error(fmt::format("unknown option '{}'", arg));
+    else if (scene_file.empty()) scene_file = arg;
+    else return usage_error(fmt::format("unexpected argument '{}'", arg));
+  }
+  if (scene_file.empty()) return usage_error("run needs a scene file");
+  if (out.empty()) return usage_error("run needs --out DIR");
+  if (options.threads && *options.threads < 1) return usage_error("--threads must be at least 1");
+
+  tilth::Scene scene = tilth::load_scene(scene_file, options);
+  auto& simulation = *scene.simulation;
+  if (simulation.settings().threads > 1)
+    fmt::print(stderr, "tilth: note: this build steps on one thread; --threads {} is recorded but not used yet\n", simulation.settings().threads);
+  tilth::attach_outputs(scene, out);
+  const tilth::RunResult result = simulation.run(scene.stop);
+
+  const auto& particles = simulation.particles();
+  std::ofstream summary(out / "summary.yaml");
+  summary << fmt::format(
+      "# tilth run summary\nscene: {}\nseed: {}\nthreads: 1\nstop_reason: {}\nsteps: {}\ntime_step_s: {:.9g}\nsimulated_time_s: {:.9g}\n"
+      "wall_time_s: {:.6g}\nparticle_steps_per_second: {:.6g}\nparticles: {}\ncontacts: {}\nmean_coordination: {:.6g}\n"
+      "final_kinetic_energy_J: {:.9g}\nmax_speed_m_s: {:.9g}\nneighbour_rebuilds: {}\n",
+      fs::absolute(scene_file).string(), scene.seed, result.stop_reason, result.steps, simulation.time_step(), result.simulated_time,
+      result.wall_seconds, result.particle_steps_per_second, particles.size(), simulation.contact_count(), simulation.mean_coordination(),
+      particles.kinetic_energy(), particles.max_speed(), simulation.neighbour_rebuilds());
+  summary << "geometry:\n";
+  for (const auto& body : simulation.geometry())
+    summary << fmt::format("  - {{name: {}, force_N: [{:.9g}, {:.9g}, {:.9g}]}}\n", body.name, body.force.x(), body.force.y(), body.force.z());
+  if (!summary) throw tilth::Error(fmt::format("writing {} failed", (out / "summary.yaml").string()));
+  fmt::print(stderr, "tilth: {} steps, {:.4f} s simulated in {:.2f} s wall ({:.3g} particle-steps/s); stopped by {}; wrote {}\n",
+             result.steps, result.simulated_time, result.wall_seconds, result.particle_steps_per_second, result.stop_reason, out.string());
+  return 0;
+}
+
+int plugins_command(const std::vector<std::string>& args) {
+  tilth::PluginHost host;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    if (args[k] == "--load" && k + 1 < args.size()) host.load(args[++k]);
+    else return usage_error(fmt::format("unexpected argument '{}'", args[k]));
+  }
+  // Ask for a name nobody has, so every directory on the search path gets loaded.
+  try {
+    (void)host.create_contact_model("\x01", tilth::abi::PairSetup{});
+  } catch (const tilth::PluginError&) {
+  }
+  fmt::print("search path:\n");
+  for (const auto& directory : host.search_directories()) fmt::print("  {}\n", directory.string());
+  fmt::print("contact models:\n");
+  for (const auto& name : host.contact_model_names()) fmt::print("  {:<20} {}\n", name, host.origin_of_contact_model(name));
+  fmt::print("geometry kinds:\n");
+  for (const auto& name : host.geometry_kind_names()) fmt::print("  {}\n", name);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+    fmt::print("{}", usage);
+    return args.empty() ? 2 : 0;
+  }
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  try {
+    if (args[0] == "run") return run_command(rest);
+    if (args[0] == "plugins") return plugins_command(rest);
+    return usage_error(fmt::format("unknown command '{}'", args[0]));
+  } catch (const std::exception& error) {
+    fmt::print(stderr, "tilth: error: {}\n", error.what());
+    return 1;
+  }
+}

@@ -1,0 +1,194 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Header-only help for plugin authors (target Tilth::plugin_api): the export macro, a
+// parameter reader that refuses unknown names, the effective-property formulas shared by all
+// Hertzian models, and an adapter that turns one inline per-contact function into a batch
+// model. A plugin needs nothing from the core library itself.
+#ifndef BOOST_DLL_USE_STD_FS
+#define BOOST_DLL_USE_STD_FS
+#endif
+#include <boost/dll/alias.hpp>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <new>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "tilth/plugin/descriptor.hpp"
+
+// Declares the plugin's descriptor. Use once per shared object, at namespace scope:
+//   TILTH_PLUGIN("my-plugin", "1.0.0", register_my_plugin)
+// where `tilth::abi::Status register_my_plugin(tilth::abi::Registry&, tilth::abi::MessageBuffer)`.
+#define TILTH_PLUGIN(plugin_name, plugin_version, register_function)                                  \
+  namespace {                                                                                         \
+  const ::tilth::abi::PluginDescriptor* tilth_plugin_descriptor_impl() {                              \
+    static const ::tilth::abi::PluginDescriptor descriptor{::tilth::abi::abi_version, TILTH_TOOLCHAIN_TAG, \
+                                                           plugin_name, plugin_version, register_function}; \
+    return &descriptor;                                                                               \
+  }                                                                                                   \
+  }                                                                                                   \
+  BOOST_DLL_ALIAS(tilth_plugin_descriptor_impl, tilth_plugin_descriptor)
+
+namespace tilth::plugin {
+
+// Thrown inside a plugin only, while creating an object; the factory adapters below turn it
+// into a status and message so no exception crosses the boundary.
+class ParameterError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline void write_message(abi::MessageBuffer message, std::string_view text) noexcept {
+  if (message.text == nullptr || message.capacity == 0) return;
+  const std::size_t n = text.size() < message.capacity - 1 ? text.size() : message.capacity - 1;
+  for (std::size_t k = 0; k < n; ++k) message.text[k] = text[k];
+  message.text[n] = '\0';
+}
+
+// Reads named parameters; `finish()` refuses any the model did not ask for.
+class ParameterReader {
+ public:
+  explicit ParameterReader(const abi::ParameterList& list) : list_(list), used_(list.number_count + list.text_count, false) {}
+
+  [[nodiscard]] bool has(std::string_view name) const { return find_number(name) >= 0 || find_text(name) >= 0; }
+
+  // A required number, checked against [low, high] (use infinities for open ends).
+  double number(std::string_view name, double low, double high) {
+    const long k = find_number(name);
+    if (k < 0) throw ParameterError("missing parameter '" + std::string(name) + "'");
+    used_[static_cast<std::size_t>(k)] = true;
+    return checked(name, list_.numbers[k].value, low, high);
+  }
+  double number_or(std::string_view name, double fallback, double low, double high) {
+    const long k = find_number(name);
+    if (k < 0) return fallback;
+    used_[static_cast<std::size_t>(k)] = true;
+    return checked(name, list_.numbers[k].value, low, high);
+  }
+  std::string text(std::string_view name) {
+    const long k = find_text(name);
+    if (k < 0) throw ParameterError("missing parameter '" + std::string(name) + "'");
+    used_[list_.number_count + static_cast<std::size_t>(k)] = true;
+    return list_.texts[k].value;
+  }
+  // Refuses parameters nobody read, naming the accepted ones.
+  void finish(std::string_view accepted) const {
+    for (std::size_t k = 0; k < list_.number_count; ++k)
+      if (!used_[k]) throw ParameterError(unknown(list_.numbers[k].name, accepted));
+    for (std::size_t k = 0; k < list_.text_count; ++k)
+      if (!used_[list_.number_count + k]) throw ParameterError(unknown(list_.texts[k].name, accepted));
+  }
+
+ private:
+  static std::string unknown(const char* name, std::string_view accepted) {
+    return "unknown parameter '" + std::string(name) + "' (accepted: " + std::string(accepted) + ")";
+  }
+  static double checked(std::string_view name, double value, double low, double high) {
+    if (!(value >= low && value <= high) || std::isnan(value)) {
+      char range[160];
+      std::snprintf(range, sizeof range, "%.6g is outside [%.6g, %.6g]", value, low, high);
+      throw ParameterError("parameter '" + std::string(name) + "': " + range);
+    }
+    return value;
+  }
+  [[nodiscard]] long find_number(std::string_view name) const {
+    for (std::size_t k = 0; k < list_.number_count; ++k)
+      if (name == list_.numbers[k].name) return static_cast<long>(k);
+    return -1;
+  }
+  [[nodiscard]] long find_text(std::string_view name) const {
+    for (std::size_t k = 0; k < list_.text_count; ++k)
+      if (name == list_.texts[k].name) return static_cast<long>(k);
+    return -1;
+  }
+  const abi::ParameterList& list_;
+  std::vector<bool> used_;
+};
+
+// Effective properties of physics.md.
+inline double youngs_modulus(const abi::MaterialProperties& m) { return 2.0 * m.shear_modulus * (1.0 + m.poisson_ratio); }
+inline double effective_youngs_modulus(const abi::MaterialProperties& a, const abi::MaterialProperties& b) {
+  return 1.0 / ((1.0 - a.poisson_ratio * a.poisson_ratio) / youngs_modulus(a) +
+                (1.0 - b.poisson_ratio * b.poisson_ratio) / youngs_modulus(b));
+}
+inline double effective_shear_modulus(const abi::MaterialProperties& a, const abi::MaterialProperties& b) {
+  return 1.0 / ((2.0 - a.poisson_ratio) / a.shear_modulus + (2.0 - b.poisson_ratio) / b.shear_modulus);
+}
+// beta = ln(e) / sqrt(ln(e)^2 + pi^2); 0 for e = 1.
+inline double damping_ratio(double restitution) {
+  const double log_e = std::log(restitution);
+  return log_e / std::sqrt(log_e * log_e + std::numbers::pi * std::numbers::pi);
+}
+
+// Factory adapter: `Model` is constructed from (const abi::PairSetup&) and may throw
+// ParameterError (or anything else); the adapter reports it as a message.
+template <class Model>
+class ContactModelFactoryFor final : public abi::ContactModelFactory {
+ public:
+  constexpr ContactModelFactoryFor(const char* model_name, const char* model_description)
+      : name_(model_name), description_(model_description) {}
+  [[nodiscard]] const char* name() const noexcept override { return name_; }
+  [[nodiscard]] const char* description() const noexcept override { return description_; }
+  [[nodiscard]] abi::ContactModel* create(const abi::PairSetup& setup, abi::MessageBuffer message) const noexcept override {
+    try {
+      return new Model(setup);
+    } catch (const std::exception& error) {
+      write_message(message, error.what());
+    } catch (...) {
+      write_message(message, "unknown error");
+    }
+    return nullptr;
+  }
+  void destroy(abi::ContactModel* model) const noexcept override { delete static_cast<Model*>(model); }
+
+ private:
+  const char* name_;
+  const char* description_;
+};
+
+// One contact as the per-contact function sees it.
+struct ContactState {
+  double overlap;
+  const double* normal;
+  const double* relative_velocity;
+  const double* angular_velocity_i;
+  const double* angular_velocity_j;
+  double radius_i, radius_j, effective_radius, effective_mass;
+  double time_step;
+};
+struct ContactResult {
+  double* force;
+  double* torque_i;
+  double* torque_j;
+};
+
+// Batch adapter: derive `class M : public PairwiseContactModel<M>` and give M
+//   void contact(const ContactState&, ContactResult, double* history) const noexcept;
+// The loop over the batch is compiled inside the plugin, so `contact` inlines.
+template <class Derived>
+class PairwiseContactModel : public abi::ContactModel {
+ public:
+  void compute(const abi::ContactBatch& batch) const noexcept final {
+    const auto& self = static_cast<const Derived&>(*this);
+    for (std::size_t c = 0; c < batch.count; ++c) {
+      const ContactState state{batch.overlap[c],
+                               batch.normal + 3 * c,
+                               batch.relative_velocity + 3 * c,
+                               batch.angular_velocity_i + 3 * c,
+                               batch.angular_velocity_j + 3 * c,
+                               batch.radius_i[c],
+                               batch.radius_j[c],
+                               batch.effective_radius[c],
+                               batch.effective_mass[c],
+                               batch.time_step};
+      self.contact(state, ContactResult{batch.force + 3 * c, batch.torque_i + 3 * c, batch.torque_j + 3 * c},
+                   batch.history + batch.history_stride * c);
+    }
+  }
+};
+
+}  // namespace tilth::plugin

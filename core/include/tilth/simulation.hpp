@@ -1,0 +1,118 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// A world of spheres, geometry and contact models, advanced by velocity Verlet.
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tilth/geometry.hpp"
+#include "tilth/materials.hpp"
+#include "tilth/neighbour_list.hpp"
+#include "tilth/particles.hpp"
+#include "tilth/plugin_host.hpp"
+
+namespace tilth {
+
+class Simulation;
+
+// Something that watches a run: output writers, probes, progress. Called on the stepping thread.
+class Observer {
+ public:
+  virtual ~Observer() = default;
+  virtual void on_start(const Simulation& simulation) { (void)simulation; }
+  virtual void on_step(const Simulation& simulation) { (void)simulation; }  // after every step
+  virtual void on_finish(const Simulation& simulation) { (void)simulation; }
+};
+
+struct SimulationSettings {
+  Vec3 gravity{0.0, 0.0, -9.81};              // m/s^2
+  std::optional<double> time_step;            // s; when unset, rayleigh_fraction of the Rayleigh time
+  double rayleigh_fraction = 0.19;
+  double skin = 0.0;                          // m; 0 = a tenth of the smallest particle diameter
+  // Particles whose centre leaves this box are removed (when set).
+  std::optional<std::pair<Vec3, Vec3>> domain;
+  int threads = 1;
+};
+
+// When a run stops. A condition that is not set does not apply; the run stops at the first
+// condition met (checked every `check_interval` steps).
+struct StopConditions {
+  std::optional<double> end_time;                        // s
+  std::optional<std::uint64_t> max_steps;
+  std::optional<double> kinetic_energy_per_particle;     // J: stop when the mean falls below
+  std::optional<double> max_speed;                       // m/s: stop when the fastest is slower
+  double settle_after = 0.0;  // s: energy and speed criteria apply only after this time
+  std::uint64_t check_interval = 100;
+};
+
+struct RunResult {
+  std::string stop_reason;  // "end_time", "max_steps", "kinetic_energy", "max_speed"
+  std::uint64_t steps = 0;
+  double simulated_time = 0.0;  // s, of this run
+  double wall_seconds = 0.0;
+  double particle_steps_per_second = 0.0;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(std::shared_ptr<PluginHost> host = std::make_shared<PluginHost>());
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  PluginHost& plugins() { return *host_; }
+  SimulationSettings& settings() { return settings_; }
+  [[nodiscard]] const SimulationSettings& settings() const { return settings_; }
+
+  MaterialId add_material(const Material& material);
+  [[nodiscard]] const std::vector<Material>& materials() const { return materials_; }
+  [[nodiscard]] MaterialId material_id(const std::string& name) const;  // throws when unknown
+
+  // The contact model and parameters for contacts between materials a and b (either order).
+  void set_interaction(MaterialId a, MaterialId b, const std::string& model, const Parameters& parameters);
+
+  GeometryId add_geometry(GeometryBody body);
+  [[nodiscard]] std::vector<GeometryBody>& geometry() { return geometry_; }
+  [[nodiscard]] const std::vector<GeometryBody>& geometry() const { return geometry_; }
+  [[nodiscard]] GeometryId geometry_id(const std::string& name) const;
+
+  void add_source(std::shared_ptr<abi::ParticleSource> source, MaterialId material);
+  [[nodiscard]] bool sources_finished() const;
+  std::size_t add_particle(const Vec3& position, double radius, MaterialId material, const Vec3& velocity = Vec3::Zero());
+
+  void add_observer(std::shared_ptr<Observer> observer);
+
+  // Fixes the time step and checks that every material pair in use has a model. Called by the
+  // first step; call it earlier to read time_step().
+  void initialise();
+  void step();
+  RunResult run(const StopConditions& stop);
+
+  [[nodiscard]] ParticleStore& particles() { return particles_; }
+  [[nodiscard]] const ParticleStore& particles() const { return particles_; }
+  [[nodiscard]] double time() const { return time_; }
+  [[nodiscard]] std::uint64_t step_count() const { return steps_; }
+  [[nodiscard]] double time_step() const { return time_step_; }
+  [[nodiscard]] std::size_t contact_count() const;       // particle pairs exerting a force now
+  [[nodiscard]] std::size_t wall_contact_count() const;  // particle-geometry contacts now
+  [[nodiscard]] double mean_coordination() const;        // 2 contacts / particles
+  [[nodiscard]] std::uint64_t neighbour_rebuilds() const { return rebuilds_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::shared_ptr<PluginHost> host_;
+  SimulationSettings settings_;
+  std::vector<Material> materials_;
+  std::vector<GeometryBody> geometry_;
+  ParticleStore particles_;
+  double time_ = 0.0;
+  double time_step_ = 0.0;
+  std::uint64_t steps_ = 0;
+  std::uint64_t rebuilds_ = 0;
+  bool initialised_ = false;
+};
+
+}  // namespace tilth

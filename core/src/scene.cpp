@@ -1,0 +1,436 @@
+// SPDX-License-Identifier: MIT
+#include "tilth/scene.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "tilth/error.hpp"
+#include "tilth/insertion.hpp"
+#include "tilth/observers.hpp"
+
+namespace tilth {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double infinity = std::numeric_limits<double>::infinity();
+
+// A YAML node with the path and position it came from, for messages; `finish()` refuses keys
+// nobody read.
+class Reader {
+ public:
+  Reader(YAML::Node node, std::string file, std::string path) : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const std::string& what) const {
+    const YAML::Mark mark = node_.Mark();
+    const std::string where = mark.is_null() ? file_ : fmt::format("{}:{}:{}", file_, mark.line + 1, mark.column + 1);
+    throw SceneError(fmt::format("{}: key '{}': {}", where, path_.empty() ? std::string("(top level)") : path_, what));
+  }
+  [[nodiscard]] const std::string& path() const { return path_; }
+  [[nodiscard]] const YAML::Node& node() const { return node_; }
+
+  [[nodiscard]] bool has(const std::string& key) const { return node_.IsMap() && node_[key]; }
+  Reader child(const std::string& key) {
+    if (!node_.IsMap()) fail("expected a mapping");
+    used_.insert(key);
+    YAML::Node value = node_[key];
+    if (!value) fail(fmt::format("missing key '{}'", key));
+    return Reader(value, file_, join(key));
+  }
+  std::optional<Reader> optional(const std::string& key) {
+    if (!node_.IsMap()) fail("expected a mapping");
+    if (!node_[key]) return std::nullopt;
+    return child(key);
+  }
+  std::vector<Reader> items() {
+    if (!node_.IsSequence()) fail("expected a list");
+    std::vector<Reader> result;
+    for (std::size_t k = 0; k < node_.size(); ++k) result.emplace_back(node_[k], file_, fmt::format("{}[{}]", path_, k));
+    return result;
+  }
+  std::vector<std::pair<std::string, Reader>> entries() {
+    if (!node_.IsMap()) fail("expected a mapping");
+    std::vector<std::pair<std::string, Reader>> result;
+    for (const auto& item : node_) {
+      const auto key = item.first.as<std::string>();
+      used_.insert(key);
+      result.emplace_back(key, Reader(item.second, file_, join(key)));
+    }
+    return result;
+  }
+
+  [[nodiscard]] double as_number(double low = -infinity, double high = infinity, const char* range_text = nullptr) const {
+    if (!node_.IsScalar()) fail("expected a number");
+    double value = 0.0;
+    try {
+      value = node_.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(fmt::format("expected a number, got '{}'", node_.Scalar()));
+    }
+    if (!std::isfinite(value) || value < low || value > high)
+      fail(fmt::format("expected a number {}, got {}", range_text != nullptr ? range_text : fmt::format("in [{}, {}]", low, high), node_.Scalar()));
+    return value;
+  }
+  [[nodiscard]] double as_positive() const {
+    const double value = as_number(0.0, infinity, "> 0");
+    if (!(value > 0.0)) fail(fmt::format("expected a number > 0, got {}", node_.Scalar()));
+    return value;
+  }
+  [[nodiscard]] std::string as_text() const {
+    if (!node_.IsScalar()) fail("expected a text value");
+    return node_.Scalar();
+  }
+  [[nodiscard]] bool as_bool() const {
+    bool value = false;
+    if (!node_.IsScalar() || !YAML::convert<bool>::decode(node_, value)) fail("expected true or false");
+    return value;
+  }
+  [[nodiscard]] std::uint64_t as_count() const {
+    const double value = as_number(0.0, 1e15, ">= 0");
+    if (value != std::floor(value)) fail(fmt::format("expected a whole number, got {}", node_.Scalar()));
+    return static_cast<std::uint64_t>(value);
+  }
+  [[nodiscard]] Vec3 as_vec3() const {
+    if (!node_.IsSequence() || node_.size() != 3) fail("expected a list of three numbers [x, y, z]");
+    Vec3 v = Vec3::Zero();
+    for (int d = 0; d < 3; ++d) v[d] = Reader(node_[d], file_, fmt::format("{}[{}]", path_, d)).as_number();
+    return v;
+  }
+
+  double number(const std::string& key, double low = -infinity, double high = infinity, const char* range_text = nullptr) {
+    return child(key).as_number(low, high, range_text);
+  }
+  double positive(const std::string& key) { return child(key).as_positive(); }
+  std::string text(const std::string& key) { return child(key).as_text(); }
+  Vec3 vec3(const std::string& key) { return child(key).as_vec3(); }
+
+  void finish(const std::string& accepted) const {
+    if (!node_.IsMap()) return;
+    for (const auto& item : node_) {
+      const auto key = item.first.as<std::string>();
+      if (!used_.contains(key)) Reader(item.first, file_, join(key)).fail(fmt::format("unknown key (accepted here: {})", accepted));
+    }
+  }
+
+ private:
+  [[nodiscard]] std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  YAML::Node node_;
+  std::string file_;
+  std::string path_;
+  std::set<std::string> used_;
+};
+
+// Applies one `a.b.0.c=value` override to the tree.
+void apply_override(YAML::Node root, const std::string& assignment) {
+  const auto equals = assignment.find('=');
+  if (equals == std::string::npos || equals == 0)
+    throw SceneError(fmt::format("--set '{}': expected key.path=value", assignment));
+  const std::string path = assignment.substr(0, equals);
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(equals + 1));
+  } catch (const YAML::Exception& error) {
+    throw SceneError(fmt::format("--set '{}': the value is not valid YAML: {}", assignment, error.msg));
+  }
+  std::vector<std::string> keys;
+  std::stringstream stream(path);
+  for (std::string key; std::getline(stream, key, '.');) keys.push_back(key);
+  YAML::Node node = root;
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    const bool last = k + 1 == keys.size();
+    if (node.IsSequence()) {
+      std::size_t index = 0;
+      try {
+        index = std::stoul(keys[k]);
+      } catch (...) {
+        throw SceneError(fmt::format("--set '{}': '{}' must be a list index", assignment, keys[k]));
+      }
+      if (index >= node.size()) throw SceneError(fmt::format("--set '{}': index {} is beyond the list's {} items", assignment, index, node.size()));
+      if (last) {
+        node[index] = value;
+        return;
+      }
+      node.reset(node[index]);
+    } else {
+      if (!node.IsMap() && !node.IsNull() && node.IsDefined())
+        throw SceneError(fmt::format("--set '{}': '{}' is not a mapping", assignment, fmt::join(keys.begin(), keys.begin() + static_cast<long>(k), ".")));
+      if (last) {
+        node[keys[k]] = value;
+        return;
+      }
+      YAML::Node next = node[keys[k]];
+      if (!next) throw SceneError(fmt::format("--set '{}': the scene has no key '{}'", assignment, fmt::join(keys.begin(), keys.begin() + static_cast<long>(k) + 1, ".")));
+      node.reset(next);
+    }
+  }
+}
+
+// Reads a `parameters:` mapping into the ABI form: numbers, booleans (as 0/1) and texts.
+Parameters read_parameters(std::optional<Reader> reader, const fs::path& base) {
+  Parameters parameters;
+  if (!reader) return parameters;
+  for (auto& [key, value] : reader->entries()) {
+    if (!value.node().IsScalar()) value.fail("expected a number, true/false or a text");
+    double number = 0.0;
+    bool flag = false;
+    if (YAML::convert<double>::decode(value.node(), number)) {
+      parameters.set(key, number);
+    } else if (YAML::convert<bool>::decode(value.node(), flag)) {
+      parameters.set(key, flag ? 1.0 : 0.0);
+    } else {
+      std::string text = value.as_text();
+      // File names are relative to the scene file.
+      if ((key == "file" || key.ends_with("_file")) && fs::path(text).is_relative()) text = (base / text).string();
+      parameters.set(key, text);
+    }
+  }
+  return parameters;
+}
+
+Quaternion read_rotation(Reader reader) {
+  const Vec3 axis = reader.vec3("axis");
+  if (axis.norm() == 0.0) reader.fail("rotation axis must not be zero");
+  const double angle = reader.number("angle_deg");
+  reader.finish("axis, angle_deg");
+  return Quaternion(Eigen::AngleAxisd(angle * std::numbers::pi / 180.0, axis.normalized()));
+}
+
+InsertionRegion read_region(Reader reader) {
+  InsertionRegion region;
+  if (reader.has("box")) {
+    Reader box = reader.child("box");
+    region.shape = InsertionRegion::Shape::box;
+    region.lower = box.vec3("min");
+    region.upper = box.vec3("max");
+    if (((region.upper - region.lower).array() <= 0.0).any()) box.fail("box max must exceed min in every direction");
+    box.finish("min, max");
+  } else if (reader.has("cylinder")) {
+    Reader cylinder = reader.child("cylinder");
+    region.shape = InsertionRegion::Shape::cylinder;
+    const Vec3 centre = cylinder.vec3("centre");
+    region.centre = centre;
+    region.radius = cylinder.positive("radius");
+    region.z_min = cylinder.number("z_min");
+    region.z_max = cylinder.number("z_max");
+    if (region.z_max <= region.z_min) cylinder.fail("z_max must exceed z_min");
+    cylinder.finish("centre, radius, z_min, z_max");
+  } else {
+    reader.fail("expected 'box' or 'cylinder'");
+  }
+  reader.finish("box, cylinder");
+  return region;
+}
+
+Scene read_scene(YAML::Node root, const std::string& name, const fs::path& base, const SceneOptions& options) {
+  for (const auto& assignment : options.set) apply_override(root, assignment);
+  Reader top(root, name, "");
+  if (!root.IsMap()) top.fail("a scene must be a mapping with keys materials, interactions, ...");
+
+  Scene scene;
+  scene.file = name;
+  auto host = options.plugins ? options.plugins : std::make_shared<PluginHost>();
+  if (auto plugins = top.optional("plugins")) {
+    for (auto& item : plugins->items()) {
+      fs::path file = item.as_text();
+      if (file.is_relative()) file = base / file;
+      try {
+        host->load(file);
+      } catch (const PluginError& error) {
+        item.fail(error.what());
+      }
+    }
+  }
+  if (auto seed = top.optional("seed")) scene.seed = seed->as_count();
+  if (options.seed) scene.seed = *options.seed;
+  scene.simulation = std::make_unique<Simulation>(host);
+  Simulation& simulation = *scene.simulation;
+  auto& settings = simulation.settings();
+
+  if (auto section = top.optional("simulation")) {
+    if (auto gravity = section->optional("gravity")) settings.gravity = gravity->as_vec3();
+    if (auto step = section->optional("time_step")) settings.time_step = step->as_positive();
+    if (auto fraction = section->optional("rayleigh_fraction")) settings.rayleigh_fraction = fraction->as_number(1e-6, 1.0, "in (0, 1]");
+    if (auto skin = section->optional("skin")) settings.skin = skin->as_positive();
+    if (auto domain = section->optional("domain")) {
+      const Vec3 lower = domain->vec3("min"), upper = domain->vec3("max");
+      if (((upper - lower).array() <= 0.0).any()) domain->fail("domain max must exceed min in every direction");
+      domain->finish("min, max");
+      settings.domain = std::pair(lower, upper);
+    }
+    section->finish("gravity, time_step, rayleigh_fraction, skin, domain");
+  }
+  if (options.threads) settings.threads = *options.threads;
+
+  {
+    Reader stop = top.child("stop");
+    if (auto value = stop.optional("end_time")) scene.stop.end_time = value->as_positive();
+    if (auto value = stop.optional("max_steps")) scene.stop.max_steps = value->as_count();
+    if (auto value = stop.optional("kinetic_energy_per_particle")) scene.stop.kinetic_energy_per_particle = value->as_positive();
+    if (auto value = stop.optional("max_speed")) scene.stop.max_speed = value->as_positive();
+    if (auto value = stop.optional("settle_after")) scene.stop.settle_after = value->as_number(0.0, infinity, ">= 0");
+    if (auto value = stop.optional("check_interval")) scene.stop.check_interval = std::max<std::uint64_t>(1, value->as_count());
+    if (!scene.stop.end_time && !scene.stop.max_steps) stop.fail("needs end_time or max_steps, so that a run always ends");
+    stop.finish("end_time, max_steps, kinetic_energy_per_particle, max_speed, settle_after, check_interval");
+  }
+
+  for (auto& [material_name, entry] : top.child("materials").entries()) {
+    Material material{material_name, entry.positive("density"), entry.positive("shear_modulus"),
+                      entry.number("poisson_ratio", -1.0, 0.5, "in (-1, 0.5)")};
+    if (material.poisson_ratio <= -1.0 || material.poisson_ratio >= 0.5)
+      entry.child("poisson_ratio").fail(fmt::format("expected a number in (-1, 0.5), got {}", material.poisson_ratio));
+    entry.finish("density, shear_modulus, poisson_ratio");
+    simulation.add_material(material);
+  }
+  auto material_of = [&](Reader reader) {
+    const std::string material_name = reader.as_text();
+    try {
+      return simulation.material_id(material_name);
+    } catch (const Error&) {
+      std::vector<std::string> names;
+      for (const auto& m : simulation.materials()) names.push_back(m.name);
+      reader.fail(fmt::format("unknown material '{}' (defined: {})", material_name, fmt::join(names, ", ")));
+    }
+  };
+
+  for (auto& entry : top.child("interactions").items()) {
+    Reader pair = entry.child("materials");
+    auto names = pair.items();
+    if (names.size() != 2) pair.fail("expected two material names [a, b]");
+    const MaterialId a = material_of(names[0]), b = material_of(names[1]);
+    Reader model = entry.child("model");
+    const Parameters parameters = read_parameters(entry.optional("parameters"), base);
+    try {
+      simulation.set_interaction(a, b, model.as_text(), parameters);
+    } catch (const PluginError& error) {
+      model.fail(error.what());
+    } catch (const Error& error) {
+      (entry.has("parameters") ? entry.child("parameters") : model).fail(error.what());
+    }
+    entry.finish("materials, model, parameters");
+  }
+
+  if (auto section = top.optional("geometry")) {
+    for (auto& entry : section->items()) {
+      GeometryBody body;
+      body.name = entry.text("name");
+      Reader kind = entry.child("kind");
+      body.material = material_of(entry.child("material"));
+      if (auto value = entry.optional("position")) body.position = value->as_vec3();
+      if (auto value = entry.optional("rotation")) body.orientation = read_rotation(*value);
+      if (auto value = entry.optional("velocity")) body.velocity = value->as_vec3();
+      if (auto value = entry.optional("angular_velocity")) body.angular_velocity = value->as_vec3();
+      const Parameters parameters = read_parameters(entry.optional("parameters"), base);
+      try {
+        body.shape = host->create_geometry(kind.as_text(), parameters);
+      } catch (const PluginError& error) {
+        kind.fail(error.what());
+      } catch (const Error& error) {
+        (entry.has("parameters") ? entry.child("parameters") : kind).fail(error.what());
+      }
+      for (const auto& existing : simulation.geometry())
+        if (existing.name == body.name) entry.child("name").fail(fmt::format("geometry '{}' is defined twice", body.name));
+      entry.finish("name, kind, material, position, rotation, velocity, angular_velocity, parameters");
+      simulation.add_geometry(std::move(body));
+    }
+  }
+
+  if (auto section = top.optional("particles")) {
+    std::uint64_t source_index = 0;
+    for (auto& entry : section->items()) {
+      const MaterialId material = material_of(entry.child("material"));
+      // Each source draws from its own stream, derived from the scene seed.
+      const std::uint64_t seed = scene.seed * 0x9E3779B97F4A7C15ULL + (++source_index);
+      if (entry.has("kind")) {
+        Reader kind = entry.child("kind");
+        const Parameters parameters = read_parameters(entry.optional("parameters"), base);
+        try {
+          simulation.add_source(host->create_particle_source(kind.as_text(), parameters, seed), material);
+        } catch (const Error& error) {
+          kind.fail(error.what());
+        }
+        entry.finish("kind, material, parameters");
+        continue;
+      }
+      InsertionSettings insertion;
+      insertion.region = read_region(entry.child("region"));
+      insertion.count = entry.child("count").as_count();
+      if (auto value = entry.optional("rate")) insertion.rate = value->as_number(0.0, infinity, ">= 0");
+      if (auto value = entry.optional("start_time")) insertion.start_time = value->as_number(0.0, infinity, ">= 0");
+      if (auto value = entry.optional("velocity")) insertion.velocity = value->as_vec3();
+      if (entry.has("radius") == entry.has("size_distribution")) entry.fail("give exactly one of 'radius' or 'size_distribution'");
+      try {
+        if (auto value = entry.optional("radius")) {
+          insertion.sizes = SizeDistribution::fixed(value->as_positive());
+        } else {
+          std::vector<SieveClass> classes;
+          for (auto& item : entry.child("size_distribution").items()) {
+            classes.push_back({item.positive("d_min"), item.positive("d_max"), item.number("mass_fraction", 0.0, infinity, ">= 0")});
+            if (classes.back().d_max < classes.back().d_min) item.fail("d_max must be >= d_min");
+            item.finish("d_min, d_max, mass_fraction");
+          }
+          insertion.sizes = SizeDistribution::sieve(std::move(classes));
+        }
+        simulation.add_source(make_insertion(insertion, seed), material);
+      } catch (const SceneError&) {
+        throw;
+      } catch (const Error& error) {
+        entry.fail(error.what());
+      }
+      entry.finish("material, region, count, rate, start_time, velocity, radius, size_distribution");
+    }
+  }
+
+  if (auto section = top.optional("output")) {
+    if (auto value = section->optional("frame_interval")) scene.output.frame_interval = value->as_positive();
+    if (auto value = section->optional("geometry_force_interval")) scene.output.geometry_force_interval = value->as_positive();
+    if (auto value = section->optional("progress")) scene.output.progress = value->as_bool();
+    section->finish("frame_interval, geometry_force_interval, progress");
+  }
+  top.finish("plugins, seed, simulation, stop, materials, interactions, geometry, particles, output");
+  try {
+    simulation.initialise();
+  } catch (const SceneError&) {
+    throw;
+  } catch (const Error& error) {
+    throw SceneError(fmt::format("{}: {}", name, error.what()));
+  }
+  return scene;
+}
+
+}  // namespace
+
+Scene load_scene_text(const std::string& yaml, const std::string& name, const fs::path& base, const SceneOptions& options) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& error) {
+    throw SceneError(fmt::format("{}:{}:{}: not valid YAML: {}", name, error.mark.line + 1, error.mark.column + 1, error.msg));
+  }
+  return read_scene(root, name, base, options);
+}
+
+Scene load_scene(const fs::path& file, const SceneOptions& options) {
+  std::ifstream in(file);
+  if (!in) throw SceneError(fmt::format("{}: cannot open the scene file", file.string()));
+  std::stringstream text;
+  text << in.rdbuf();
+  return load_scene_text(text.str(), file.string(), file.parent_path(), options);
+}
+
+void attach_outputs(Scene& scene, const fs::path& directory) {
+  fs::create_directories(directory);
+  if (scene.output.frame_interval) scene.simulation->add_observer(std::make_shared<VtkWriter>(directory / "frames", *scene.output.frame_interval));
+  if (scene.output.geometry_force_interval)
+    scene.simulation->add_observer(std::make_shared<GeometryForceWriter>(directory / "geometry_forces.csv", *scene.output.geometry_force_interval));
+  if (scene.output.progress) scene.simulation->add_observer(std::make_shared<ProgressReporter>(scene.stop.end_time));
+}
+
+}  // namespace tilth

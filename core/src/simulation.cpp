@@ -1,0 +1,568 @@
+// SPDX-License-Identifier: MIT
+#include "tilth/simulation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <tuple>
+
+#include "tilth/error.hpp"
+
+namespace tilth {
+
+namespace {
+
+// One material pair's model, with the batch buffers it is handed every step.
+struct PairInteraction {
+  std::string model_name;
+  Parameters parameters;
+  std::shared_ptr<abi::ContactModel> model;
+  std::size_t history_slots = 0;
+  double range = 0.0;  // m, for the largest effective radius in the world
+};
+
+// Buffers of one batch, reused from step to step so that no step allocates once warm.
+struct Batch {
+  std::vector<double> overlap, normal, relative_velocity, omega_i, omega_j, radius_i, radius_j, effective_radius,
+      effective_mass, history, force, torque_i, torque_j;
+  std::vector<std::size_t> contact;  // index into the pair or wall contact list
+  std::vector<std::size_t> body_i, body_j;  // particle slots (body_j unused for walls)
+  std::vector<double> arm_i, arm_j;  // m, centre to contact point
+  void clear() {
+    for (auto* v : {&overlap, &normal, &relative_velocity, &omega_i, &omega_j, &radius_i, &radius_j, &effective_radius,
+                    &effective_mass, &history, &arm_i, &arm_j})
+      v->clear();
+    contact.clear();
+    body_i.clear();
+    body_j.clear();
+  }
+  [[nodiscard]] std::size_t size() const { return contact.size(); }
+  void push_vector(std::vector<double>& target, const Vec3& v) { target.insert(target.end(), {v.x(), v.y(), v.z()}); }
+  void add(std::size_t index, std::size_t i, std::size_t j, double delta, const Vec3& n, const Vec3& v, const Vec3& wi, const Vec3& wj, double ri, double rj,
+           double r_eff, double m_eff, double ai, double aj, const double* stored_history, std::size_t stride) {
+    contact.push_back(index);
+    body_i.push_back(i);
+    body_j.push_back(j);
+    overlap.push_back(delta);
+    push_vector(normal, n);
+    push_vector(relative_velocity, v);
+    push_vector(omega_i, wi);
+    push_vector(omega_j, wj);
+    radius_i.push_back(ri);
+    radius_j.push_back(rj);
+    effective_radius.push_back(r_eff);
+    effective_mass.push_back(m_eff);
+    arm_i.push_back(ai);
+    arm_j.push_back(aj);
+    history.insert(history.end(), stored_history, stored_history + stride);
+  }
+  void compute(const abi::ContactModel& model, double dt, std::size_t stride) {
+    const std::size_t n = size();
+    force.assign(3 * n, 0.0);
+    torque_i.assign(3 * n, 0.0);
+    torque_j.assign(3 * n, 0.0);
+    const abi::ContactBatch batch{n,
+                                  dt,
+                                  overlap.data(),
+                                  normal.data(),
+                                  relative_velocity.data(),
+                                  omega_i.data(),
+                                  omega_j.data(),
+                                  radius_i.data(),
+                                  radius_j.data(),
+                                  effective_radius.data(),
+                                  effective_mass.data(),
+                                  history.data(),
+                                  stride,
+                                  force.data(),
+                                  torque_i.data(),
+                                  torque_j.data()};
+    model.compute(batch);
+  }
+  [[nodiscard]] Vec3 vector(const std::vector<double>& source, std::size_t k) const {
+    return {source[3 * k], source[3 * k + 1], source[3 * k + 2]};
+  }
+};
+
+// A particle-geometry contact, keyed for carrying its history from step to step.
+struct WallContact {
+  GeometryId geometry;
+  ParticleId particle;
+  std::uint32_t element;
+  std::size_t slot;  // particle slot this step
+  auto key() const { return std::tuple(geometry, particle, element); }
+};
+
+struct DetectedContact {
+  WallContact key;
+  abi::SurfaceContact surface;
+};
+
+struct Source {
+  std::shared_ptr<abi::ParticleSource> source;
+  MaterialId material;
+};
+
+}  // namespace
+
+struct Simulation::Impl {
+  std::vector<std::optional<PairInteraction>> pair_table;  // [a * materials + b]
+  std::size_t material_count = 0;
+  std::vector<Source> sources;
+  std::vector<std::shared_ptr<Observer>> observers;
+  std::size_t history_stride = 1;
+  double max_range = 0.0;
+  double skin = 0.0;
+
+  NeighbourList neighbours;
+  std::vector<double> pair_history;     // [pairs * stride], parallel to neighbours.partner
+  std::vector<std::uint8_t> pair_active;  // 1 while the pair exerts a force
+  std::vector<Vec3> position_at_build;
+  std::vector<ParticleId> id_at_build;  // slot -> id when the list was built
+  bool rebuild_needed = true;
+
+  std::vector<WallContact> wall_contacts;
+  std::vector<double> wall_history;
+  std::vector<WallContact> next_wall_contacts;
+  std::vector<double> next_wall_history;
+  std::vector<DetectedContact> detected;
+  std::vector<abi::NewParticle> fresh = std::vector<abi::NewParticle>(256);
+  std::vector<abi::SurfaceContact> surface_scratch = std::vector<abi::SurfaceContact>(16);
+
+  std::vector<Batch> batches;  // one per pair-table entry
+  std::size_t active_pairs = 0;
+  bool forces_valid = false;
+
+  PairInteraction& interaction(MaterialId a, MaterialId b) {
+    auto& entry = pair_table[a * material_count + b];
+    if (!entry) throw Error(fmt::format("no interaction is defined for material pair ({}, {})", a, b));
+    return *entry;
+  }
+};
+
+Simulation::Simulation(std::shared_ptr<PluginHost> host) : impl_(std::make_unique<Impl>()), host_(std::move(host)) {
+  if (!host_) throw Error("a simulation needs a plugin host");
+}
+Simulation::~Simulation() = default;
+
+MaterialId Simulation::add_material(const Material& material) {
+  if (initialised_) throw Error("materials must be added before the first step");
+  material.validate();
+  for (const auto& existing : materials_)
+    if (existing.name == material.name) throw Error(fmt::format("material '{}' is defined twice", material.name));
+  materials_.push_back(material);
+  // Grow the square pair table, keeping its entries.
+  const std::size_t n = materials_.size();
+  std::vector<std::optional<PairInteraction>> table(n * n);
+  for (std::size_t a = 0; a + 1 < n; ++a)
+    for (std::size_t b = 0; b + 1 < n; ++b) table[a * n + b] = std::move(impl_->pair_table[a * (n - 1) + b]);
+  impl_->pair_table = std::move(table);
+  impl_->material_count = n;
+  return static_cast<MaterialId>(n - 1);
+}
+
+MaterialId Simulation::material_id(const std::string& name) const {
+  for (std::size_t k = 0; k < materials_.size(); ++k)
+    if (materials_[k].name == name) return static_cast<MaterialId>(k);
+  throw Error(fmt::format("unknown material '{}'", name));
+}
+
+void Simulation::set_interaction(MaterialId a, MaterialId b, const std::string& model, const Parameters& parameters) {
+  if (initialised_) throw Error("interactions must be set before the first step");
+  if (a >= materials_.size() || b >= materials_.size()) throw Error("set_interaction: material id out of range");
+  const abi::PairSetup setup{materials_[a].properties(), materials_[b].properties(), parameters.view()};
+  PairInteraction interaction{model, parameters, host_->create_contact_model(model, setup), 0, 0.0};
+  interaction.history_slots = interaction.model->history_slots();
+  const std::size_t n = materials_.size();
+  impl_->pair_table[a * n + b] = interaction;
+  impl_->pair_table[b * n + a] = interaction;
+}
+
+GeometryId Simulation::add_geometry(GeometryBody body) {
+  if (!body.shape) throw Error(fmt::format("geometry '{}' has no shape", body.name));
+  if (body.material >= materials_.size()) throw Error(fmt::format("geometry '{}': material id out of range", body.name));
+  geometry_.push_back(std::move(body));
+  return static_cast<GeometryId>(geometry_.size() - 1);
+}
+
+GeometryId Simulation::geometry_id(const std::string& name) const {
+  for (std::size_t k = 0; k < geometry_.size(); ++k)
+    if (geometry_[k].name == name) return static_cast<GeometryId>(k);
+  throw Error(fmt::format("unknown geometry '{}'", name));
+}
+
+void Simulation::add_source(std::shared_ptr<abi::ParticleSource> source, MaterialId material) {
+  if (!source) throw Error("add_source: null source");
+  if (material >= materials_.size()) throw Error("add_source: material id out of range");
+  impl_->sources.push_back({std::move(source), material});
+}
+
+bool Simulation::sources_finished() const {
+  return std::all_of(impl_->sources.begin(), impl_->sources.end(), [](const Source& s) { return s.source->finished(); });
+}
+
+std::size_t Simulation::add_particle(const Vec3& position, double radius, MaterialId material, const Vec3& velocity) {
+  if (material >= materials_.size()) throw Error("add_particle: material id out of range");
+  if (!(radius > 0.0)) throw Error(fmt::format("add_particle: radius must be positive, got {}", radius));
+  impl_->rebuild_needed = true;
+  impl_->forces_valid = false;
+  return particles_.add(position, radius, materials_[material].density, material, velocity);
+}
+
+void Simulation::add_observer(std::shared_ptr<Observer> observer) {
+  if (!observer) throw Error("add_observer: null observer");
+  if (initialised_) observer->on_start(*this);  // joined after set-up: it starts now
+  impl_->observers.push_back(std::move(observer));
+}
+
+std::size_t Simulation::contact_count() const { return impl_->active_pairs; }
+std::size_t Simulation::wall_contact_count() const { return impl_->wall_contacts.size(); }
+double Simulation::mean_coordination() const {
+  return particles_.empty() ? 0.0 : 2.0 * static_cast<double>(impl_->active_pairs) / static_cast<double>(particles_.size());
+}
+
+void Simulation::initialise() {
+  if (initialised_) return;
+  auto& impl = *impl_;
+  // Radii present now or later, and which materials they are made of.
+  double min_radius = std::numeric_limits<double>::infinity(), max_radius = 0.0;
+  std::vector<bool> particle_material(materials_.size(), false);
+  for (std::size_t k = 0; k < particles_.size(); ++k) {
+    min_radius = std::min(min_radius, particles_.radius[k]);
+    max_radius = std::max(max_radius, particles_.radius[k]);
+    particle_material[particles_.material[k]] = true;
+  }
+  for (const auto& s : impl.sources) {
+    min_radius = std::min(min_radius, s.source->min_radius());
+    max_radius = std::max(max_radius, s.source->max_radius());
+    particle_material[s.material] = true;
+  }
+  if (max_radius == 0.0) throw Error("the simulation has no particles and no particle source");
+
+  // Every pair of materials that can meet needs a model.
+  const std::size_t n = materials_.size();
+  for (std::size_t a = 0; a < n; ++a) {
+    if (!particle_material[a]) continue;
+    for (std::size_t b = 0; b < n; ++b) {
+      const bool meets = particle_material[b] ||
+                         std::any_of(geometry_.begin(), geometry_.end(), [&](const GeometryBody& g) { return g.material == b; });
+      if (meets && !impl.pair_table[a * n + b])
+        throw Error(fmt::format("no interaction is defined between materials '{}' and '{}'", materials_[a].name, materials_[b].name));
+    }
+  }
+
+  double dt_limit = std::numeric_limits<double>::infinity();
+  impl.history_stride = 1;
+  impl.max_range = 0.0;
+  for (auto& entry : impl.pair_table) {
+    if (!entry) continue;
+    entry->range = entry->model->interaction_range(max_radius);  // R* <= R of the larger sphere
+    if (!(entry->range >= 0.0) || !std::isfinite(entry->range))
+      throw Error(fmt::format("contact model '{}' declares an invalid interaction range", entry->model_name));
+    impl.max_range = std::max(impl.max_range, entry->range);
+    impl.history_stride = std::max(impl.history_stride, entry->history_slots);
+  }
+  for (std::size_t a = 0; a < n; ++a) {
+    if (!particle_material[a]) continue;
+    const double mass = materials_[a].density * 4.0 / 3.0 * std::numbers::pi * min_radius * min_radius * min_radius;
+    for (std::size_t b = 0; b < n; ++b)
+      if (auto& entry = impl.pair_table[a * n + b]; entry) dt_limit = std::min(dt_limit, entry->model->critical_time_step(min_radius, mass));
+  }
+  if (settings_.time_step) {
+    if (!(*settings_.time_step > 0.0)) throw Error("time_step must be positive");
+    time_step_ = *settings_.time_step;
+  } else {
+    double rayleigh = std::numeric_limits<double>::infinity();
+    for (std::size_t a = 0; a < n; ++a)
+      if (particle_material[a]) rayleigh = std::min(rayleigh, rayleigh_time(materials_[a], min_radius));
+    time_step_ = settings_.rayleigh_fraction * rayleigh;
+  }
+  time_step_ = std::min(time_step_, dt_limit);
+  impl.skin = settings_.skin > 0.0 ? settings_.skin : 0.2 * min_radius;
+  impl.batches.assign(impl.pair_table.size(), Batch{});
+  initialised_ = true;
+  for (auto& observer : impl.observers) observer->on_start(*this);
+}
+
+namespace {
+
+double effective(double a, double b) { return a * b / (a + b); }
+
+}  // namespace
+
+void Simulation::step() {
+  initialise();
+  auto& impl = *impl_;
+  auto& p = particles_;
+  const double dt = time_step_;
+  const Vec3 gravity = settings_.gravity;
+  const std::size_t stride = impl.history_stride;
+  const std::size_t n_materials = materials_.size();
+
+  auto compute_forces = [&] {
+    const std::size_t n = p.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      p.force[k] = p.mass[k] * gravity;
+      p.torque[k].setZero();
+    }
+    for (auto& batch : impl.batches) batch.clear();
+
+    // Particle pairs: gather the ones within their model's range into per-pair-type batches.
+    impl.active_pairs = 0;
+    const auto& list = impl.neighbours;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::uint32_t s = list.row_start[i]; s < list.row_start[i + 1]; ++s) {
+        const std::size_t j = list.partner[s];
+        const std::size_t type = p.material[i] * n_materials + p.material[j];
+        const PairInteraction& interaction = *impl.pair_table[type];
+        const Vec3 offset = p.position[i] - p.position[j];
+        const double distance_sq = offset.squaredNorm();
+        const double reach = p.radius[i] + p.radius[j] + interaction.range;
+        double* history = impl.pair_history.data() + s * stride;
+        if (distance_sq >= reach * reach) {
+          if (impl.pair_active[s] != 0) {
+            std::fill(history, history + stride, 0.0);  // the contact ended: forget it
+            impl.pair_active[s] = 0;
+          }
+          continue;
+        }
+        impl.pair_active[s] = 1;
+        const double distance = std::sqrt(distance_sq);
+        const Vec3 normal = distance > 0.0 ? Vec3(offset / distance) : Vec3::UnitZ();
+        const double overlap = p.radius[i] + p.radius[j] - distance;
+        const double arm_i = p.radius[i] - 0.5 * overlap, arm_j = p.radius[j] - 0.5 * overlap;
+        const Vec3 relative = p.velocity[i] - p.velocity[j] - (arm_i * p.angular_velocity[i] + arm_j * p.angular_velocity[j]).cross(normal);
+        impl.batches[type].add(s, i, j, overlap, normal, relative, p.angular_velocity[i], p.angular_velocity[j], p.radius[i], p.radius[j],
+                               effective(p.radius[i], p.radius[j]), effective(p.mass[i], p.mass[j]), arm_i, arm_j, history, stride);
+      }
+    }
+    for (std::size_t type = 0; type < impl.batches.size(); ++type) {
+      Batch& batch = impl.batches[type];
+      if (batch.size() == 0) continue;
+      batch.compute(*impl.pair_table[type]->model, dt, stride);
+      for (std::size_t c = 0; c < batch.size(); ++c) {
+        const std::size_t s = batch.contact[c];
+        std::copy_n(batch.history.data() + c * stride, stride, impl.pair_history.data() + s * stride);
+        const std::size_t i = batch.body_i[c], j = batch.body_j[c];
+        const Vec3 f = batch.vector(batch.force, c);
+        const Vec3 moment = batch.vector(batch.normal, c).cross(f);
+        p.force[i] += f;
+        p.force[j] -= f;
+        p.torque[i] += batch.vector(batch.torque_i, c) - batch.arm_i[c] * moment;
+        p.torque[j] += batch.vector(batch.torque_j, c) - batch.arm_j[c] * moment;
+        if (f.squaredNorm() > 0.0 || batch.overlap[c] > 0.0) ++impl.active_pairs;
+      }
+      batch.clear();
+    }
+
+    // Geometry: detect this step's contacts, carry their history over by key.
+    impl.next_wall_contacts.clear();
+    std::vector<abi::SurfaceContact>& found = impl.surface_scratch;
+    auto& detected = impl.detected;
+    detected.clear();
+    for (GeometryId g = 0; g < geometry_.size(); ++g) {
+      const GeometryBody& body = geometry_[g];
+      double lower[3], upper[3];
+      body.shape->bounds(lower, upper);
+      for (std::size_t k = 0; k < n; ++k) {
+        const Vec3 local = body.to_local(p.position[k]);
+        const double range = impl.pair_table[p.material[k] * n_materials + body.material]->range;
+        const double reach = p.radius[k] + range;
+        bool outside = false;
+        for (int d = 0; d < 3; ++d) outside = outside || local[d] + reach < lower[d] || local[d] - reach > upper[d];
+        if (outside) continue;
+        std::size_t count = body.shape->find_contacts(local.data(), p.radius[k], range, found.data(), found.size());
+        if (count > found.size()) {
+          found.resize(count);
+          count = body.shape->find_contacts(local.data(), p.radius[k], range, found.data(), found.size());
+        }
+        for (std::size_t c = 0; c < count; ++c) detected.push_back({{g, p.id[k], found[c].element, k}, found[c]});
+      }
+    }
+    std::stable_sort(detected.begin(), detected.end(), [](const DetectedContact& a, const DetectedContact& b) { return a.key.key() < b.key.key(); });
+    impl.next_wall_history.assign(detected.size() * stride, 0.0);
+    {
+      std::size_t old = 0;
+      for (std::size_t c = 0; c < detected.size(); ++c) {
+        const auto key = detected[c].key.key();
+        while (old < impl.wall_contacts.size() && impl.wall_contacts[old].key() < key) ++old;
+        if (old < impl.wall_contacts.size() && impl.wall_contacts[old].key() == key)
+          std::copy_n(impl.wall_history.data() + old * stride, stride, impl.next_wall_history.data() + c * stride);
+        impl.next_wall_contacts.push_back(detected[c].key);
+      }
+    }
+    for (std::size_t c = 0; c < detected.size(); ++c) {
+      const WallContact& contact = detected[c].key;
+      const GeometryBody& body = geometry_[contact.geometry];
+      const std::size_t k = contact.slot;
+      const abi::SurfaceContact& s = detected[c].surface;
+      const Vec3 point = body.to_world(Vec3(s.point[0], s.point[1], s.point[2]));
+      const Vec3 normal = body.direction_to_world(Vec3(s.normal[0], s.normal[1], s.normal[2]));
+      const double arm = p.radius[k] - s.overlap;
+      const Vec3 relative = p.velocity[k] - arm * p.angular_velocity[k].cross(normal) - body.surface_velocity(point);
+      const std::size_t type = p.material[k] * n_materials + body.material;
+      impl.batches[type].add(c, k, k, s.overlap, normal, relative, p.angular_velocity[k], body.angular_velocity, p.radius[k], 0.0,
+                             p.radius[k], p.mass[k], arm, 0.0, impl.next_wall_history.data() + c * stride, stride);
+    }
+    for (auto& body : geometry_) body.force.setZero(), body.torque.setZero();
+    for (std::size_t type = 0; type < impl.batches.size(); ++type) {
+      Batch& batch = impl.batches[type];
+      if (batch.size() == 0) continue;
+      batch.compute(*impl.pair_table[type]->model, dt, stride);
+      for (std::size_t b = 0; b < batch.size(); ++b) {
+        const std::size_t c = batch.contact[b];
+        std::copy_n(batch.history.data() + b * stride, stride, impl.next_wall_history.data() + c * stride);
+        const WallContact& contact = detected[c].key;
+        GeometryBody& body = geometry_[contact.geometry];
+        const std::size_t k = contact.slot;
+        const Vec3 f = batch.vector(batch.force, b);
+        const Vec3 normal = batch.vector(batch.normal, b);
+        p.force[k] += f;
+        p.torque[k] += batch.vector(batch.torque_i, b) - batch.arm_i[b] * normal.cross(f);
+        const Vec3 point = p.position[k] - batch.arm_i[b] * normal;
+        body.force -= f;
+        body.torque += (point - body.position).cross(-f) + batch.vector(batch.torque_j, b);
+      }
+      batch.clear();
+    }
+    std::swap(impl.wall_contacts, impl.next_wall_contacts);
+    std::swap(impl.wall_history, impl.next_wall_history);
+    impl.forces_valid = true;
+  };
+
+  auto rebuild = [&] {
+    // Old contacts by stable ids, to carry their history into the new list.
+    struct Carried {
+      ParticleId a, b;
+      std::size_t offset;
+    };
+    std::vector<Carried> carried;
+    const auto& old_list = impl.neighbours;
+    if (!impl.pair_active.empty())
+      for (std::size_t i = 0; i + 1 < old_list.row_start.size(); ++i)
+        for (std::uint32_t s = old_list.row_start[i]; s < old_list.row_start[i + 1]; ++s)
+          if (impl.pair_active[s] != 0) carried.push_back({impl.id_at_build[i], impl.id_at_build[old_list.partner[s]], s * stride});
+    std::vector<double> old_history = std::move(impl.pair_history);
+
+    // Remove particles that left the domain.
+    if (settings_.domain) {
+      const auto& [lower, upper] = *settings_.domain;
+      std::vector<bool> remove(p.size(), false);
+      bool any = false;
+      for (std::size_t k = 0; k < p.size(); ++k) {
+        remove[k] = ((p.position[k].array() < lower.array()) || (p.position[k].array() > upper.array())).any();
+        any = any || remove[k];
+      }
+      if (any) p.remove_if(remove);
+    }
+    impl.neighbours.build(p.position, p.radius, impl.max_range + impl.skin);
+    const auto& list = impl.neighbours;
+    impl.pair_history.assign(list.pair_count() * stride, 0.0);
+    impl.pair_active.assign(list.pair_count(), 0);
+    auto by_ids = [](const Carried& x, const Carried& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); };
+    if (!std::is_sorted(carried.begin(), carried.end(), by_ids)) std::sort(carried.begin(), carried.end(), by_ids);
+    std::size_t next = 0;
+    for (std::size_t i = 0; i + 1 < list.row_start.size() && next < carried.size(); ++i)
+      for (std::uint32_t s = list.row_start[i]; s < list.row_start[i + 1] && next < carried.size(); ++s) {
+        const Carried key{p.id[i], p.id[list.partner[s]], 0};
+        while (next < carried.size() && by_ids(carried[next], key)) ++next;
+        if (next < carried.size() && !by_ids(key, carried[next])) {
+          std::copy_n(old_history.data() + carried[next].offset, stride, impl.pair_history.data() + s * stride);
+          impl.pair_active[s] = 1;
+        }
+      }
+    impl.position_at_build = p.position;
+    impl.id_at_build = p.id;
+    impl.rebuild_needed = false;
+    ++rebuilds_;
+  };
+
+  auto maybe_rebuild = [&] {
+    if (!impl.rebuild_needed) {
+      const double limit_sq = 0.25 * impl.skin * impl.skin;
+      for (std::size_t k = 0; k < p.size() && !impl.rebuild_needed; ++k)
+        impl.rebuild_needed = (p.position[k] - impl.position_at_build[k]).squaredNorm() > limit_sq;
+    }
+    if (impl.rebuild_needed) rebuild();
+  };
+
+  if (!impl.forces_valid) {
+    maybe_rebuild();
+    compute_forces();
+  }
+
+  // First half kick and drift.
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if ((p.flags[k] & particle_fixed_translation) == 0) p.velocity[k] += (0.5 * dt / p.mass[k]) * p.force[k];
+    if ((p.flags[k] & particle_fixed_rotation) == 0) p.angular_velocity[k] += (0.5 * dt / p.inertia[k]) * p.torque[k];
+    p.position[k] += dt * p.velocity[k];
+  }
+  for (auto& body : geometry_) body.advance(dt);
+  time_ += dt;
+  ++steps_;
+
+  // New particles from the sources.
+  for (auto& s : impl.sources) {
+    if (s.source->finished()) continue;
+    auto& fresh = impl.fresh;
+    const abi::ParticleView view{p.size(), p.position.empty() ? nullptr : p.position[0].data(), p.radius.data()};
+    const std::size_t made = s.source->emit(time_, view, fresh.data(), fresh.size());
+    for (std::size_t k = 0; k < made; ++k) {
+      const auto& f = fresh[k];
+      p.add(Vec3(f.position[0], f.position[1], f.position[2]), f.radius, materials_[s.material].density, s.material,
+            Vec3(f.velocity[0], f.velocity[1], f.velocity[2]));
+    }
+    if (made > 0) impl.rebuild_needed = true;
+  }
+
+  maybe_rebuild();
+  compute_forces();
+
+  // Second half kick.
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if ((p.flags[k] & particle_fixed_translation) == 0) p.velocity[k] += (0.5 * dt / p.mass[k]) * p.force[k];
+    if ((p.flags[k] & particle_fixed_rotation) == 0) p.angular_velocity[k] += (0.5 * dt / p.inertia[k]) * p.torque[k];
+  }
+  for (auto& observer : impl.observers) observer->on_step(*this);
+}
+
+RunResult Simulation::run(const StopConditions& stop) {
+  initialise();
+  if (!stop.end_time && !stop.max_steps && !stop.kinetic_energy_per_particle && !stop.max_speed)
+    throw Error("a run needs at least one stop condition");
+  const auto started = std::chrono::steady_clock::now();
+  const double start_time = time_;
+  const std::uint64_t start_steps = steps_;
+  double particle_steps = 0.0;
+  RunResult result;
+  const std::uint64_t interval = std::max<std::uint64_t>(1, stop.check_interval);
+  while (result.stop_reason.empty()) {
+    if (stop.end_time && time_ + 0.5 * time_step_ > *stop.end_time) {
+      result.stop_reason = "end_time";
+      break;
+    }
+    if (stop.max_steps && steps_ - start_steps >= *stop.max_steps) {
+      result.stop_reason = "max_steps";
+      break;
+    }
+    step();
+    particle_steps += static_cast<double>(particles_.size());
+    if ((steps_ - start_steps) % interval != 0 || time_ < stop.settle_after || !sources_finished() || particles_.empty()) continue;
+    if (stop.kinetic_energy_per_particle &&
+        particles_.kinetic_energy() / static_cast<double>(particles_.size()) < *stop.kinetic_energy_per_particle)
+      result.stop_reason = "kinetic_energy";
+    else if (stop.max_speed && particles_.max_speed() < *stop.max_speed)
+      result.stop_reason = "max_speed";
+  }
+  result.steps = steps_ - start_steps;
+  result.simulated_time = time_ - start_time;
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  result.particle_steps_per_second = result.wall_seconds > 0.0 ? particle_steps / result.wall_seconds : 0.0;
+  for (auto& observer : impl_->observers) observer->on_finish(*this);
+  return result;
+}
+
+}  // namespace tilth
