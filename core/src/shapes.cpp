@@ -390,16 +390,23 @@ const BuiltinShapeFactory plane_factory{"plane", "infinite plane z = 0 (local), 
                                         [](plugin::ParameterReader&) { return make_plane(); }};
 const BuiltinShapeFactory rectangle_factory{
     "rectangle", "bounded rectangle in z = 0 (local), centred, two-sided", "length, width",
-    [](plugin::ParameterReader& p) { return make_rectangle(p.number("length", 0.0, huge), p.number("width", 0.0, huge)); }};
+    [](plugin::ParameterReader& p) {
+      const double length = p.number("length", 0.0, huge);
+      return make_rectangle(length, p.number("width", 0.0, huge));
+    }};
 const BuiltinShapeFactory cylinder_factory{
     "cylinder", "cylinder wall about +z from z = 0 to height, optional bottom disc", "radius, height, bottom",
     [](plugin::ParameterReader& p) {
-      return make_cylinder(p.number("radius", 0.0, huge), p.number("height", 0.0, huge), p.number_or("bottom", 0.0, 0.0, 1.0) != 0.0);
+      const double radius = p.number("radius", 0.0, huge);
+      const double height = p.number("height", 0.0, huge);
+      return make_cylinder(radius, height, p.number_or("bottom", 0.0, 0.0, 1.0) != 0.0);
     }};
 const BuiltinShapeFactory cone_factory{
     "cone", "cone frustum about +z (a funnel when bottom_radius < top_radius)", "bottom_radius, top_radius, height",
     [](plugin::ParameterReader& p) {
-      return make_cone(p.number("bottom_radius", 0.0, huge), p.number("top_radius", 0.0, huge), p.number("height", 0.0, huge));
+      const double bottom_radius = p.number("bottom_radius", 0.0, huge);
+      const double top_radius = p.number("top_radius", 0.0, huge);
+      return make_cone(bottom_radius, top_radius, p.number("height", 0.0, huge));
     }};
 const BuiltinShapeFactory mesh_factory{"mesh", "triangle mesh from an ASCII or binary STL file", "file, scale",
                                        [](plugin::ParameterReader& p) {

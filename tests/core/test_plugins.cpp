@@ -1,0 +1,187 @@
+// SPDX-License-Identifier: MIT
+// Every plugin-loading error gives a clear message naming the file, and none crashes the host.
+#include <doctest/doctest.h>
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "support/contact_probe.hpp"
+#include "tilth/error.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+const fs::path broken = TILTH_TEST_BROKEN_PLUGIN_DIR;
+const fs::path reference = TILTH_TEST_PLUGIN_DIR;
+
+std::string load_error(tilth::PluginHost& host, const fs::path& file) {
+  try {
+    host.load(file);
+  } catch (const tilth::PluginError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+void check_contains(const std::string& message, const std::string& part) {
+  INFO("message: " << message);
+  CHECK(message.find(part) != std::string::npos);
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path directory = fs::path(TILTH_TEST_BINARY_DIR) / "scratch" / name;
+  fs::remove_all(directory);
+  fs::create_directories(directory);
+  return directory;
+}
+
+const tilth::abi::PairSetup soil_pair{{2610, 1.15e7, 0.41}, {2610, 1.15e7, 0.41}, {}};
+}  // namespace
+
+TEST_SUITE("plugins") {
+  TEST_CASE("a missing file") {
+    tilth::PluginHost host;
+    const auto message = load_error(host, "/nonexistent/tilth_nothing.so");
+    check_contains(message, "/nonexistent/tilth_nothing.so");
+    check_contains(message, "file not found");
+  }
+
+  TEST_CASE("a file that is not a shared object") {
+    const fs::path file = scratch("not_elf") / "tilth_text.so";
+    std::ofstream(file) << "this is not a shared object\n";
+    tilth::PluginHost host;
+    const auto message = load_error(host, file);
+    check_contains(message, file.filename().string());
+    check_contains(message, "not a shared object");
+  }
+
+  TEST_CASE("an ELF file the loader refuses") {
+    // A truncated copy of a real plugin: right magic, unloadable body.
+    const fs::path file = scratch("truncated") / "tilth_truncated.so";
+    {
+      std::ifstream in(reference / "tilth_hertz_mindlin.so", std::ios::binary);
+      std::string bytes(256, '\0');
+      in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+      std::ofstream(file, std::ios::binary) << bytes;
+    }
+    tilth::PluginHost host;
+    const auto message = load_error(host, file);
+    check_contains(message, file.string());
+    check_contains(message, "cannot be loaded");
+  }
+
+  TEST_CASE("a shared object without a descriptor") {
+    tilth::PluginHost host;
+    const auto message = load_error(host, broken / "no_descriptor.so");
+    check_contains(message, "no_descriptor.so");
+    check_contains(message, "not a tilth plugin");
+  }
+
+  TEST_CASE("an ABI mismatch") {
+    tilth::PluginHost host;
+    const auto message = load_error(host, broken / "wrong_abi.so");
+    check_contains(message, "wrong_abi.so");
+    check_contains(message, "ABI 99.0.0");
+  }
+
+  TEST_CASE("a toolchain mismatch") {
+    tilth::PluginHost host;
+    const auto message = load_error(host, broken / "wrong_toolchain.so");
+    check_contains(message, "wrong_toolchain.so");
+    check_contains(message, "some-other-stdlib");
+  }
+
+  TEST_CASE("a registration that fails passes on the plugin's message") {
+    tilth::PluginHost host;
+    const auto message = load_error(host, broken / "failing_registration.so");
+    check_contains(message, "failing_registration.so");
+    check_contains(message, "licence file missing");
+  }
+
+  TEST_CASE("a duplicate model name names both files and registers nothing") {
+    tilth::PluginHost host;
+    host.load(reference / "tilth_hertz_mindlin.so");
+    const auto message = load_error(host, broken / "duplicate_model.so");
+    check_contains(message, "duplicate_model.so");
+    check_contains(message, "tilth_hertz_mindlin.so");
+    check_contains(message, "hertz_mindlin");
+    CHECK(host.origin_of_contact_model("hertz_mindlin").find("tilth_hertz_mindlin.so") != std::string::npos);
+  }
+
+  TEST_CASE("loading the same file twice is harmless") {
+    tilth::PluginHost host;
+    host.load(reference / "tilth_hertz_mindlin.so");
+    host.load(reference / "tilth_hertz_mindlin.so");
+    CHECK(host.contact_model_names().size() >= 1);
+  }
+
+  TEST_CASE("an unknown model name lists the available ones") {
+    auto host = tilth::testing::build_tree_plugins();
+    std::string message;
+    try {
+      (void)host->create_contact_model("no_such_model", soil_pair);
+    } catch (const tilth::PluginError& error) {
+      message = error.what();
+    }
+    check_contains(message, "unknown contact model 'no_such_model'");
+    check_contains(message, "hertz_mindlin");
+  }
+
+  TEST_CASE("a model refusing its parameters says which") {
+    auto host = tilth::testing::build_tree_plugins();
+    tilth::Parameters parameters;
+    parameters.set("restitution", 0.5).set("friction", 0.5).set("stickiness", 1.0);
+    std::string message;
+    try {
+      (void)host->create_contact_model("hertz_mindlin", {{2610, 1.15e7, 0.41}, {2610, 1.15e7, 0.41}, parameters.view()});
+    } catch (const tilth::Error& error) {
+      message = error.what();
+    }
+    check_contains(message, "unknown parameter 'stickiness'");
+  }
+
+  TEST_CASE("broken files on the search path are reported, not fatal, when the name is found") {
+    const fs::path directory = scratch("search_path");
+    fs::copy_file(broken / "wrong_abi.so", directory / "wrong_abi.so");
+    std::ofstream(directory / "garbage.so") << "garbage";
+    fs::copy_file(reference / "tilth_hertz_mindlin.so", directory / "tilth_hertz_mindlin.so");
+    tilth::PluginHost host;
+    host.add_search_directory(directory);
+    tilth::Parameters parameters;
+    parameters.set("restitution", 0.5).set("friction", 0.5);
+    auto model = host.create_contact_model("hertz_mindlin", {{2610, 1.15e7, 0.41}, {2610, 1.15e7, 0.41}, parameters.view()});
+    CHECK(model != nullptr);
+  }
+
+  TEST_CASE("broken files on TILTH_PLUGIN_PATH are named when the name is missing") {
+    const fs::path directory = scratch("env_path");
+    fs::copy_file(broken / "wrong_abi.so", directory / "wrong_abi.so");
+    setenv("TILTH_PLUGIN_PATH", directory.c_str(), 1);
+    tilth::PluginHost host;
+    std::string message;
+    try {
+      (void)host.create_contact_model("linear_cohesion", soil_pair);
+    } catch (const tilth::PluginError& error) {
+      message = error.what();
+    }
+    unsetenv("TILTH_PLUGIN_PATH");
+    check_contains(message, "unknown contact model 'linear_cohesion'");
+    check_contains(message, "wrong_abi.so");
+    check_contains(message, directory.string());
+  }
+
+  TEST_CASE("a model outlives the host that loaded its plugin") {
+    std::shared_ptr<tilth::abi::ContactModel> model;
+    {
+      auto host = tilth::testing::build_tree_plugins();
+      tilth::Parameters parameters;
+      parameters.set("restitution", 0.5).set("friction", 0.5);
+      model = host->create_contact_model("hertz_mindlin", {{2610, 1.15e7, 0.41}, {2610, 1.15e7, 0.41}, parameters.view()});
+    }
+    // The library is still loaded: calling into the model works.
+    CHECK(model->history_slots() == 3);
+    model.reset();
+  }
+}

@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: MIT
+// Malformed scenes, each with the message it must give: file, line, column, key, expectation.
+#include <doctest/doctest.h>
+
+#include <string>
+#include <vector>
+
+#include "support/contact_probe.hpp"
+#include "tilth/error.hpp"
+#include "tilth/scene.hpp"
+
+namespace {
+
+const std::string valid_scene = R"(seed: 3
+simulation:
+  gravity: [0, 0, -9.81]
+  rayleigh_fraction: 0.19
+stop:
+  end_time: 0.01
+materials:
+  soil: {density: 2610, shear_modulus: 1.15e7, poisson_ratio: 0.41}
+  steel: {density: 7865, shear_modulus: 7.9e10, poisson_ratio: 0.3}
+interactions:
+  - materials: [soil, soil]
+    model: hertz_mindlin
+    parameters: {restitution: 0.5, friction: 0.5, rolling_friction: 0.1}
+  - materials: [soil, steel]
+    model: hertz_mindlin
+    parameters: {restitution: 0.5, friction: 0.4}
+geometry:
+  - name: floor
+    kind: plane
+    material: steel
+particles:
+  - material: soil
+    count: 10
+    radius: 1.5e-3
+    region: {box: {min: [0, 0, 0.01], max: [0.02, 0.02, 0.03]}}
+output:
+  progress: false
+)";
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  REQUIRE_MESSAGE(at != std::string::npos, "test table is stale: '" << from << "' not in the scene");
+  return text.replace(at, from.size(), to);
+}
+
+std::string scene_error(const std::string& text, const tilth::SceneOptions& options = {}) {
+  tilth::SceneOptions with_plugins = options;
+  with_plugins.plugins = tilth::testing::build_tree_plugins();
+  try {
+    (void)tilth::load_scene_text(text, "bad.yaml", TILTH_TEST_BINARY_DIR, with_plugins);
+  } catch (const tilth::SceneError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+struct Malformed {
+  const char* what;
+  const char* from;
+  const char* to;
+  std::vector<const char*> message_parts;
+};
+
+}  // namespace
+
+TEST_SUITE("scene") {
+  TEST_CASE("the valid scene loads") {
+    auto host = tilth::testing::build_tree_plugins();
+    tilth::SceneOptions options;
+    options.plugins = host;
+    auto scene = tilth::load_scene_text(valid_scene, "good.yaml", TILTH_TEST_BINARY_DIR, options);
+    CHECK(scene.seed == 3);
+    CHECK(scene.simulation->time_step() == doctest::Approx(0.19 * 7.52e-5).epsilon(2e-3));
+    CHECK(scene.simulation->geometry().size() == 1);
+  }
+
+  TEST_CASE("malformed scenes name file, line, column and key") {
+    const std::vector<Malformed> table = {
+        {"Poisson's ratio out of range", "poisson_ratio: 0.41}", "poisson_ratio: 0.7}",
+         {"bad.yaml:8:", "materials.soil.poisson_ratio", "(-1, 0.5)", "0.7"}},
+        {"negative density", "density: 2610", "density: -5", {"bad.yaml:8:", "materials.soil.density", "> 0"}},
+        {"modulus not a number", "shear_modulus: 1.15e7", "shear_modulus: soft", {"materials.soil.shear_modulus", "expected a number", "soft"}},
+        {"unknown top-level key", "seed: 3", "seed: 3\ngravity: [0, 0, -9.81]", {"bad.yaml:2:1", "gravity", "unknown key"}},
+        {"unknown nested key", "rayleigh_fraction: 0.19", "rayleigh_fraction: 0.19\n  timestep: 1e-5",
+         {"bad.yaml:5:", "simulation.timestep", "unknown key", "time_step"}},
+        {"restitution out of (0, 1]", "restitution: 0.5, friction: 0.5,", "restitution: 1.5, friction: 0.5,",
+         {"bad.yaml:13:", "interactions[0].parameters", "restitution", "1.5"}},
+        {"unknown model lists the known", "model: hertz_mindlin\n    parameters: {restitution: 0.5, friction: 0.4}",
+         "model: hertz\n    parameters: {restitution: 0.5, friction: 0.4}", {"bad.yaml:15:", "interactions[1].model", "unknown contact model 'hertz'", "hertz_mindlin"}},
+        {"unknown model parameter", "friction: 0.4}", "friction: 0.4, cohesion: 2}", {"interactions[1].parameters", "unknown parameter 'cohesion'"}},
+        {"unknown material in a pair", "materials: [soil, steel]", "materials: [soil, iron]",
+         {"bad.yaml:14:", "interactions[1].materials[1]", "unknown material 'iron'", "soil, steel"}},
+        {"a pair with one material", "materials: [soil, steel]", "materials: [soil]", {"interactions[1].materials", "two material names"}},
+        {"missing pair model", "  - materials: [soil, steel]\n    model: hertz_mindlin\n    parameters: {restitution: 0.5, friction: 0.4}\n", "",
+         {"bad.yaml", "no interaction is defined between materials 'soil' and 'steel'"}},
+        {"unknown geometry kind", "kind: plane", "kind: sphere", {"bad.yaml:19:", "geometry[0].kind", "unknown geometry kind 'sphere'", "cylinder"}},
+        {"geometry parameter missing", "kind: plane", "kind: cylinder", {"geometry[0]", "missing parameter 'radius'"}},
+        {"vector of the wrong length", "gravity: [0, 0, -9.81]", "gravity: [0, -9.81]", {"bad.yaml:3:", "simulation.gravity", "three numbers"}},
+        {"negative radius", "radius: 1.5e-3", "radius: -1.5e-3", {"bad.yaml:24:", "particles[0].radius", "> 0"}},
+        {"both radius and distribution", "radius: 1.5e-3", "radius: 1.5e-3\n    size_distribution: [{d_min: 1e-3, d_max: 2e-3, mass_fraction: 1}]",
+         {"particles[0]", "exactly one of 'radius' or 'size_distribution'"}},
+        {"inverted insertion box", "max: [0.02, 0.02, 0.03]", "max: [0.02, 0.02, 0.0]", {"particles[0].region.box", "max must exceed min"}},
+        {"fractional count", "count: 10", "count: 10.5", {"particles[0].count", "whole number"}},
+        {"no stop time", "end_time: 0.01", "max_speed: 0.01", {"bad.yaml:6:", "stop", "end_time or max_steps"}},
+        {"not YAML", "seed: 3", "seed: [3", {"bad.yaml:", "not valid YAML"}},
+        {"missing section", "materials:\n", "materialz:\n", {"bad.yaml:1:1", "missing key 'materials'"}},
+        {"plugin file missing", "seed: 3", "seed: 3\nplugins: [no_such_plugin.so]", {"bad.yaml:2:", "plugins[0]", "no_such_plugin.so", "file not found"}},
+    };
+    for (const auto& entry : table) {
+      const std::string what = entry.what;
+      CAPTURE(what);
+      const std::string message = scene_error(replaced(valid_scene, entry.from, entry.to));
+      CAPTURE(message);
+      CHECK_FALSE(message.empty());
+      for (const std::string part : entry.message_parts) {
+        CAPTURE(part);
+        CHECK(message.find(part) != std::string::npos);
+      }
+    }
+  }
+
+  TEST_CASE("--set overrides are applied, and wrong paths are named") {
+    tilth::SceneOptions options;
+    options.set = {"materials.soil.density=2700", "interactions.0.parameters.friction=0.3", "stop.end_time=0.02"};
+    options.plugins = tilth::testing::build_tree_plugins();
+    auto scene = tilth::load_scene_text(valid_scene, "good.yaml", TILTH_TEST_BINARY_DIR, options);
+    CHECK(scene.simulation->materials()[0].density == 2700.0);
+    CHECK(scene.stop.end_time == doctest::Approx(0.02));
+
+    tilth::SceneOptions wrong;
+    wrong.set = {"interactions.5.parameters.friction=0.3"};
+    CHECK(scene_error(valid_scene, wrong).find("index 5 is beyond the list's 2 items") != std::string::npos);
+    wrong.set = {"materials.clay.density=2000"};
+    CHECK(scene_error(valid_scene, wrong).find("the scene has no key 'materials.clay'") != std::string::npos);
+    wrong.set = {"materials.soil.poisson_ratio=0.6"};
+    CHECK(scene_error(valid_scene, wrong).find("materials.soil.poisson_ratio") != std::string::npos);
+  }
+}

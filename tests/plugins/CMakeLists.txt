@@ -1,0 +1,16 @@
+# SPDX-License-Identifier: MIT
+# Deliberately broken or conflicting plugins, for the plugin-loading error tests. They are
+# built into their own folder, never into the plugin folder the core searches.
+set(broken_dir ${CMAKE_CURRENT_BINARY_DIR}/broken)
+function(tilth_test_plugin name)
+  add_library(${name} MODULE ${ARGN})
+  target_link_libraries(${name} PRIVATE Tilth::plugin_api)
+  set_target_properties(${name} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden LIBRARY_OUTPUT_DIRECTORY ${broken_dir})
+endfunction()
+tilth_test_plugin(wrong_abi wrong_abi.cpp)
+tilth_test_plugin(wrong_toolchain wrong_toolchain.cpp)
+tilth_test_plugin(no_descriptor no_descriptor.cpp)
+tilth_test_plugin(duplicate_model duplicate_model.cpp)
+tilth_test_plugin(failing_registration failing_registration.cpp)
+add_custom_target(tilth_test_plugins DEPENDS wrong_abi wrong_toolchain no_descriptor duplicate_model failing_registration)
+set(TILTH_TEST_BROKEN_PLUGIN_DIR ${broken_dir} PARENT_SCOPE)
