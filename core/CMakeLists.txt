@@ -41,3 +41,8 @@ target_link_libraries(tilth PRIVATE Tilth::core fmt::fmt)
 set_target_properties(tilth PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 tilth_set_warnings(tilth)
+
+# The virtual experiments and their measurement operators (repose funnel, rod drop, slope).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/experiments/CMakeLists.txt)
+  add_subdirectory(experiments)
+endif()

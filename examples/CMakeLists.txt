@@ -2,3 +2,4 @@
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calibration/CMakeLists.txt)
   add_subdirectory(calibration)
 endif()
+add_subdirectory(embedding)

@@ -15,6 +15,9 @@ target_compile_definitions(tilth_test_support PUBLIC
 # once per doctest test suite so that failures are reported by suite.
 function(tilth_add_test_suite folder)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
   set(target tilth_tests_${folder})
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE tilth_test_support ${ARGN})
@@ -26,6 +29,9 @@ endfunction()
 add_subdirectory(plugins)
 tilth_add_test_suite(core)
 tilth_add_test_suite(physics)
+if(TARGET tilth_experiments AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/experiments)
+  tilth_add_test_suite(experiments tilth_experiments)
+endif()
 add_dependencies(tilth_tests_core tilth_test_plugins)
 target_compile_definitions(tilth_tests_core PRIVATE TILTH_TEST_BROKEN_PLUGIN_DIR="${TILTH_TEST_BROKEN_PLUGIN_DIR}")
 target_link_libraries(tilth_tests_physics PRIVATE yaml-cpp)
@@ -36,4 +42,12 @@ if(TARGET tilth_plugin_jkr)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calibration/CMakeLists.txt)
   add_subdirectory(calibration)
+endif()
+
+# The package works for a consumer: install, find_package, build, run.
+if(TILTH_INSTALL)
+  add_test(NAME package.install_and_consume
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package -P ${CMAKE_CURRENT_SOURCE_DIR}/package/install_and_consume.cmake)
+  set_tests_properties(package.install_and_consume PROPERTIES TIMEOUT 900)
 endif()

@@ -1,0 +1,71 @@
+# SPDX-License-Identifier: MIT
+# Installs the build into a temporary prefix, builds the embedding example and the
+# out-of-tree plugin against that prefix through find_package(Tilth), and runs a scene that
+# uses the out-of-tree plugin with the installed tilth program.
+# Inputs: -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=...
+foreach(var BUILD_DIR SOURCE_DIR WORK_DIR)
+  if(NOT DEFINED ${var})
+    message(FATAL_ERROR "${var} is required")
+  endif()
+endforeach()
+file(REMOVE_RECURSE ${WORK_DIR})
+set(prefix ${WORK_DIR}/prefix)
+
+function(run_step what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${rc}):\n${out}\n${err}")
+  endif()
+  message(STATUS "${what}: ok")
+  set(step_output "${out}${err}" PARENT_SCOPE)
+endfunction()
+
+run_step("install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
+foreach(file include/tilth/simulation.hpp include/tilth/plugin/contact_model.hpp bin/tilth)
+  if(NOT EXISTS ${prefix}/${file})
+    message(FATAL_ERROR "install is missing ${file}")
+  endif()
+endforeach()
+file(GLOB_RECURSE configs ${prefix}/*/TilthConfig.cmake)
+file(GLOB_RECURSE installed_plugins ${prefix}/*/tilth/plugins/tilth_hertz_mindlin.so)
+if(NOT configs OR NOT installed_plugins)
+  message(FATAL_ERROR "install is missing TilthConfig.cmake or the plugin folder")
+endif()
+
+foreach(example embedding out_of_tree_plugin)
+  run_step("configure ${example}" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/${example} -B ${WORK_DIR}/${example}
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
+  run_step("build ${example}" ${CMAKE_COMMAND} --build ${WORK_DIR}/${example} -j2)
+endforeach()
+
+# A version the package must refuse (SameMajorVersion).
+file(WRITE ${WORK_DIR}/too_new/CMakeLists.txt
+  "cmake_minimum_required(VERSION 3.25)\nproject(too_new LANGUAGES CXX)\nfind_package(Tilth 1.0 CONFIG REQUIRED)\n")
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${WORK_DIR}/too_new -B ${WORK_DIR}/too_new/build -DCMAKE_PREFIX_PATH=${prefix}
+  RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+if(rc EQUAL 0)
+  message(FATAL_ERROR "find_package(Tilth 1.0) accepted version 0.1")
+endif()
+
+# The installed program runs a scene with the third-party model, found on TILTH_PLUGIN_PATH.
+run_step("run the out-of-tree plugin's scene"
+  ${CMAKE_COMMAND} -E env TILTH_PLUGIN_PATH=${WORK_DIR}/out_of_tree_plugin
+  ${prefix}/bin/tilth run ${SOURCE_DIR}/examples/out_of_tree_plugin/scene.yaml --out ${WORK_DIR}/scene_out)
+if(NOT EXISTS ${WORK_DIR}/scene_out/summary.yaml OR NOT EXISTS ${WORK_DIR}/scene_out/frames/particles.pvd)
+  message(FATAL_ERROR "the scene wrote no summary or frames")
+endif()
+file(READ ${WORK_DIR}/scene_out/summary.yaml summary)
+if(NOT summary MATCHES "particles: 300")
+  message(FATAL_ERROR "unexpected summary:\n${summary}")
+endif()
+run_step("list plugins" ${CMAKE_COMMAND} -E env TILTH_PLUGIN_PATH=${WORK_DIR}/out_of_tree_plugin ${prefix}/bin/tilth plugins)
+if(NOT step_output MATCHES "linear_cohesion" OR NOT step_output MATCHES "hertz_mindlin")
+  message(FATAL_ERROR "tilth plugins does not list both models:\n${step_output}")
+endif()
+
+# The embedding example finds the installed Hertz-Mindlin plugin next to the installed core.
+run_step("run the embedding example" ${CMAKE_COMMAND} -E env TILTH_PLUGIN_PATH=
+  ${WORK_DIR}/embedding/soil_bin_draft --particles 150 --settle 0.05 --drag 0.01)
+if(NOT step_output MATCHES "mean draft force")
+  message(FATAL_ERROR "the embedding example printed no draft force:\n${step_output}")
+endif()
