@@ -203,6 +203,27 @@ Quaternion read_rotation(Reader reader) {
   return Quaternion(Eigen::AngleAxisd(angle * std::numbers::pi / 180.0, axis.normalized()));
 }
 
+RigidBodyDynamics read_dynamics(Reader reader) {
+  RigidBodyDynamics dynamics;
+  dynamics.mass = reader.positive("mass");
+  if (auto value = reader.optional("principal_inertia")) {
+    dynamics.principal_inertia = value->as_vec3();
+    if (!(dynamics.principal_inertia.array() > 0.0).all()) value->fail("expected three positive moments of inertia (kg m^2)");
+  }
+  if (auto value = reader.optional("free_translation")) {
+    auto axes = value->items();
+    if (axes.size() != 3) value->fail("expected three booleans [x, y, z]");
+    for (int d = 0; d < 3; ++d) dynamics.free_translation[static_cast<std::size_t>(d)] = axes[static_cast<std::size_t>(d)].as_bool();
+  }
+  if (auto value = reader.optional("free_rotation")) {
+    dynamics.free_rotation = value->as_bool();
+    if (dynamics.free_rotation && !reader.has("principal_inertia")) value->fail("a rotating body needs principal_inertia");
+  }
+  if (auto value = reader.optional("gravity")) dynamics.gravity = value->as_bool();
+  reader.finish("mass, principal_inertia, free_translation, free_rotation, gravity");
+  return dynamics;
+}
+
 InsertionRegion read_region(Reader reader) {
   InsertionRegion region;
   if (reader.has("box")) {
@@ -327,6 +348,7 @@ Scene read_scene(YAML::Node root, const std::string& name, const fs::path& base,
       if (auto value = entry.optional("rotation")) body.orientation = read_rotation(*value);
       if (auto value = entry.optional("velocity")) body.velocity = value->as_vec3();
       if (auto value = entry.optional("angular_velocity")) body.angular_velocity = value->as_vec3();
+      if (auto value = entry.optional("dynamics")) body.dynamics = read_dynamics(*value);
       const Parameters parameters = read_parameters(entry.optional("parameters"), base);
       try {
         body.shape = host->create_geometry(kind.as_text(), parameters);
@@ -337,7 +359,7 @@ Scene read_scene(YAML::Node root, const std::string& name, const fs::path& base,
       }
       for (const auto& existing : simulation.geometry())
         if (existing.name == body.name) entry.child("name").fail(fmt::format("geometry '{}' is defined twice", body.name));
-      entry.finish("name, kind, material, position, rotation, velocity, angular_velocity, parameters");
+      entry.finish("name, kind, material, position, rotation, velocity, angular_velocity, dynamics, parameters");
       simulation.add_geometry(std::move(body));
     }
   }

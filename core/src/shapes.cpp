@@ -281,11 +281,12 @@ std::shared_ptr<abi::GeometryShape> make_rectangle(double length_x, double width
   return std::make_shared<Rectangle>(length_x, width_y);
 }
 std::shared_ptr<abi::GeometryShape> make_mesh(std::vector<Triangle> triangles) { return std::make_shared<Mesh>(std::move(triangles)); }
-std::shared_ptr<abi::GeometryShape> make_cylinder(double radius, double height, bool with_bottom) {
+std::shared_ptr<abi::GeometryShape> make_cylinder(double radius, double height, bool with_bottom, bool with_top) {
   require_positive("cylinder radius", radius);
   require_positive("cylinder height", height);
   std::vector<Revolution::Segment> profile{{radius, 0.0, radius, height}};
   if (with_bottom) profile.push_back({0.0, 0.0, radius, 0.0});
+  if (with_top) profile.push_back({0.0, height, radius, height});
   return std::make_shared<Revolution>(std::move(profile));
 }
 std::shared_ptr<abi::GeometryShape> make_cone(double bottom_radius, double top_radius, double height) {
@@ -395,11 +396,12 @@ const BuiltinShapeFactory rectangle_factory{
       return make_rectangle(length, p.number("width", 0.0, huge));
     }};
 const BuiltinShapeFactory cylinder_factory{
-    "cylinder", "cylinder wall about +z from z = 0 to height, optional bottom disc", "radius, height, bottom",
+    "cylinder", "cylinder wall about +z from z = 0 to height, optional bottom and top discs", "radius, height, bottom, top",
     [](plugin::ParameterReader& p) {
       const double radius = p.number("radius", 0.0, huge);
       const double height = p.number("height", 0.0, huge);
-      return make_cylinder(radius, height, p.number_or("bottom", 0.0, 0.0, 1.0) != 0.0);
+      const bool bottom = p.number_or("bottom", 0.0, 0.0, 1.0) != 0.0;
+      return make_cylinder(radius, height, bottom, p.number_or("top", 0.0, 0.0, 1.0) != 0.0);
     }};
 const BuiltinShapeFactory cone_factory{
     "cone", "cone frustum about +z (a funnel when bottom_radius < top_radius)", "bottom_radius, top_radius, height",

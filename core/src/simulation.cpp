@@ -183,7 +183,19 @@ void Simulation::set_interaction(MaterialId a, MaterialId b, const std::string& 
 
 GeometryId Simulation::add_geometry(GeometryBody body) {
   if (!body.shape) throw Error(fmt::format("geometry '{}' has no shape", body.name));
+  if (body.dynamics && (!(body.dynamics->mass > 0.0) || (body.dynamics->free_rotation && !(body.dynamics->principal_inertia.array() > 0.0).all())))
+    throw Error(fmt::format("geometry '{}': a moving body needs a positive mass (and positive inertia to rotate)", body.name));
   if (body.material >= materials_.size()) throw Error(fmt::format("geometry '{}': material id out of range", body.name));
+  if (initialised_) {
+    // Added during a run: every particle material must already have a model for this wall.
+    std::vector<bool> present(materials_.size(), false);
+    for (MaterialId m : particles_.material) present[m] = true;
+    for (const auto& s : impl_->sources) present[s.material] = true;
+    for (std::size_t m = 0; m < materials_.size(); ++m)
+      if (present[m] && !impl_->pair_table[m * materials_.size() + body.material])
+        throw Error(fmt::format("geometry '{}': no interaction is defined between materials '{}' and '{}'", body.name,
+                                materials_[m].name, materials_[body.material].name));
+  }
   geometry_.push_back(std::move(body));
   return static_cast<GeometryId>(geometry_.size() - 1);
 }
@@ -500,7 +512,10 @@ void Simulation::step() {
     if ((p.flags[k] & particle_fixed_rotation) == 0) p.angular_velocity[k] += (0.5 * dt / p.inertia[k]) * p.torque[k];
     p.position[k] += dt * p.velocity[k];
   }
-  for (auto& body : geometry_) body.advance(dt);
+  for (auto& body : geometry_) {
+    body.kick(0.5 * dt, gravity);
+    body.advance(dt);
+  }
   time_ += dt;
   ++steps_;
 
@@ -526,6 +541,7 @@ void Simulation::step() {
     if ((p.flags[k] & particle_fixed_translation) == 0) p.velocity[k] += (0.5 * dt / p.mass[k]) * p.force[k];
     if ((p.flags[k] & particle_fixed_rotation) == 0) p.angular_velocity[k] += (0.5 * dt / p.inertia[k]) * p.torque[k];
   }
+  for (auto& body : geometry_) body.kick(0.5 * dt, gravity);
   for (auto& observer : impl.observers) observer->on_step(*this);
 }
 

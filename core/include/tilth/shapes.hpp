@@ -25,8 +25,9 @@ std::vector<Triangle> read_stl(const std::filesystem::path& file, double scale =
 std::shared_ptr<abi::GeometryShape> make_plane();                                  // z = 0, normal +z, one-sided
 std::shared_ptr<abi::GeometryShape> make_rectangle(double length_x, double width_y);  // centred, in z = 0
 std::shared_ptr<abi::GeometryShape> make_mesh(std::vector<Triangle> triangles);
-// Inner or outer wall of a cylinder about +z from z = 0 to `height`, with an optional bottom disc.
-std::shared_ptr<abi::GeometryShape> make_cylinder(double radius, double height, bool with_bottom);
+// Wall of a cylinder about +z from z = 0 to `height` (inside and outside), with optional
+// bottom (z = 0) and top discs: a container, or closed at both ends, a rod.
+std::shared_ptr<abi::GeometryShape> make_cylinder(double radius, double height, bool with_bottom, bool with_top = false);
 // Cone frustum about +z: radius `bottom_radius` at z = 0, `top_radius` at z = `height` (a funnel
 // when bottom < top).
 std::shared_ptr<abi::GeometryShape> make_cone(double bottom_radius, double top_radius, double height);

@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: MIT
+// Geometry bodies that move under gravity and contact forces.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "support/engine_fixtures.hpp"
+#include "tilth/error.hpp"
+
+using tilth::Vec3;
+
+namespace {
+tilth::GeometryBody rod(tilth::MaterialId material, double mass) {
+  tilth::GeometryBody body;
+  body.name = "rod";
+  body.shape = tilth::make_cylinder(1.5e-3, 0.1, true, true);
+  body.material = material;
+  body.dynamics = tilth::RigidBodyDynamics{};
+  body.dynamics->mass = mass;
+  return body;
+}
+}  // namespace
+
+TEST_SUITE("rigid_body") {
+  TEST_CASE("a rod falls freely, exactly as velocity Verlet integrates g") {
+    tilth::testing::SoilWorld world({"hertz_mindlin", {}}, 0.5, 0.5, 0.0);
+    auto& sim = *world.simulation;
+    sim.settings().gravity = Vec3(0, 0, -9.81);
+    sim.settings().time_step = 1e-5;
+    sim.add_particle(Vec3(1.0, 1.0, 1.0), 1.5e-3, world.soil);  // far away, so there is a world
+    sim.particles().flags[0] = tilth::particle_fixed_translation | tilth::particle_fixed_rotation;
+    sim.particles().velocity[0].setZero();
+    const auto id = sim.add_geometry(rod(world.wall, 5.56e-3));
+    sim.geometry()[id].position = Vec3(0, 0, 0.5);
+    for (int k = 0; k < 10000; ++k) sim.step();
+    const double t = sim.time();
+    CHECK(sim.geometry()[id].velocity.z() == doctest::Approx(-9.81 * t).epsilon(1e-12));
+    CHECK(sim.geometry()[id].position.z() == doctest::Approx(0.5 - 0.5 * 9.81 * t * t).epsilon(1e-9));
+    CHECK(sim.geometry()[id].position.x() == 0.0);
+  }
+
+  TEST_CASE("a rod hitting a free sphere conserves momentum along its free axis") {
+    tilth::testing::SoilWorld world({"hertz_mindlin", {}}, 0.7, 0.5, 0.0);
+    auto& sim = *world.simulation;  // no gravity
+    sim.settings().time_step = 2e-6;
+    const double radius = 1.5e-3;
+    sim.add_particle(Vec3(0, 0, -radius - 1e-5), radius, world.soil);
+    auto body = rod(world.wall, 5.56e-3);
+    body.velocity = Vec3(0, 0, -1.0);
+    const auto id = sim.add_geometry(std::move(body));
+    auto momentum = [&] { return sim.particles().mass[0] * sim.particles().velocity[0].z() + 5.56e-3 * sim.geometry()[id].velocity.z(); };
+    const double before = momentum();
+    for (int k = 0; k < 2000; ++k) sim.step();
+    CHECK(sim.particles().velocity[0].z() < -1.0);  // it was hit and pushed ahead
+    CHECK(momentum() == doctest::Approx(before).epsilon(1e-9));
+  }
+
+  TEST_CASE("a moving body needs a mass") {
+    tilth::testing::SoilWorld world({"hertz_mindlin", {}}, 0.5, 0.5, 0.0);
+    CHECK_THROWS_WITH_AS(world.simulation->add_geometry(rod(world.wall, 0.0)), doctest::Contains("positive mass"), tilth::Error);
+  }
+}
