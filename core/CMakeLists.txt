@@ -42,7 +42,13 @@ set_target_properties(tilth PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_D
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 tilth_set_warnings(tilth)
 
-# The virtual experiments and their measurement operators (repose funnel, rod drop, slope).
+# The virtual experiments and their measurement operators (repose funnel, rod drop, slope);
+# the `tilth experiment` verb comes with them.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/experiments/CMakeLists.txt)
   add_subdirectory(experiments)
+endif()
+if(TARGET tilth_experiments AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/experiment_command.cpp)
+  target_sources(tilth PRIVATE cli/experiment_command.cpp)
+  target_link_libraries(tilth PRIVATE tilth_experiments)
+  target_compile_definitions(tilth PRIVATE TILTH_HAVE_EXPERIMENTS)
 endif()

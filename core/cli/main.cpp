@@ -15,6 +15,11 @@
 #include "tilth/error.hpp"
 #include "tilth/scene.hpp"
 
+#ifdef TILTH_HAVE_EXPERIMENTS
+// core/cli/experiment_command.cpp: `tilth experiment NAME ...`
+int experiment_command(const std::vector<std::string>& args);
+#endif
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -22,6 +27,7 @@ namespace fs = std::filesystem;
 constexpr const char* usage = R"(usage:
   tilth run SCENE.yaml --out DIR [--set key.path=value]... [--threads N] [--seed S]
   tilth plugins [--load FILE]...
+  tilth experiment repose-funnel|rod-drop|slope-friction [--set key=value]... [--seed S] --out DIR
 )";
 
 int usage_error(const std::string& message) {
@@ -120,6 +126,9 @@ int main(int argc, char** argv) {
   try {
     if (args[0] == "run") return run_command(rest);
     if (args[0] == "plugins") return plugins_command(rest);
+#ifdef TILTH_HAVE_EXPERIMENTS
+    if (args[0] == "experiment") return experiment_command(rest);
+#endif
     return usage_error(fmt::format("unknown command '{}'", args[0]));
   } catch (const std::exception& error) {
     fmt::print(stderr, "tilth: error: {}\n", error.what());
