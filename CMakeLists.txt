@@ -33,6 +33,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)
+# Threads in the core: OpenMP comes with the compiler (libgomp), so it adds no dependency.
+find_package(OpenMP REQUIRED)
 
 # Where plugins live, relative to the install prefix; the core looks there last.
 set(TILTH_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/tilth/plugins)

@@ -32,7 +32,7 @@ set_target_properties(tilth_core PROPERTIES
 target_include_directories(tilth_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(tilth_core PUBLIC cxx_std_20)
-target_link_libraries(tilth_core PUBLIC Tilth::plugin_api Eigen3::Eigen PRIVATE fmt::fmt yaml-cpp ${CMAKE_DL_LIBS})
+target_link_libraries(tilth_core PUBLIC Tilth::plugin_api Eigen3::Eigen PRIVATE fmt::fmt yaml-cpp OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
 tilth_set_warnings(tilth_core)
 
 # The command-line program.

@@ -71,18 +71,16 @@ int run_command(const std::vector<std::string>& args) {
 
   tilth::Scene scene = tilth::load_scene(scene_file, options);
   auto& simulation = *scene.simulation;
-  if (simulation.settings().threads > 1)
-    fmt::print(stderr, "tilth: note: this build steps on one thread; --threads {} is recorded but not used yet\n", simulation.settings().threads);
   tilth::attach_outputs(scene, out);
   const tilth::RunResult result = simulation.run(scene.stop);
 
   const auto& particles = simulation.particles();
   std::ofstream summary(out / "summary.yaml");
   summary << fmt::format(
-      "# tilth run summary\nscene: {}\nseed: {}\nthreads: 1\nstop_reason: {}\nsteps: {}\ntime_step_s: {:.9g}\nsimulated_time_s: {:.9g}\n"
+      "# tilth run summary\nscene: {}\nseed: {}\nthreads: {}\nstop_reason: {}\nsteps: {}\ntime_step_s: {:.9g}\nsimulated_time_s: {:.9g}\n"
       "wall_time_s: {:.6g}\nparticle_steps_per_second: {:.6g}\nparticles: {}\ncontacts: {}\nmean_coordination: {:.6g}\n"
       "final_kinetic_energy_J: {:.9g}\nmax_speed_m_s: {:.9g}\nneighbour_rebuilds: {}\n",
-      fs::absolute(scene_file).string(), scene.seed, result.stop_reason, result.steps, simulation.time_step(), result.simulated_time,
+      fs::absolute(scene_file).string(), scene.seed, simulation.settings().threads, result.stop_reason, result.steps, simulation.time_step(), result.simulated_time,
       result.wall_seconds, result.particle_steps_per_second, particles.size(), simulation.contact_count(), simulation.mean_coordination(),
       particles.kinetic_energy(), particles.max_speed(), simulation.neighbour_rebuilds());
   summary << "geometry:\n";

@@ -11,6 +11,10 @@
 
 #include "tilth/error.hpp"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace tilth {
 
 namespace {
@@ -24,47 +28,47 @@ struct PairInteraction {
   double range = 0.0;  // m, for the largest effective radius in the world
 };
 
-// Buffers of one batch, reused from step to step so that no step allocates once warm.
+// Buffers of one batch of contacts, reused from step to step so that a warm run allocates
+// nothing; entries are written by index up to `count`.
 struct Batch {
   std::vector<double> overlap, normal, relative_velocity, omega_i, omega_j, radius_i, radius_j, effective_radius,
-      effective_mass, history, force, torque_i, torque_j;
-  std::vector<std::size_t> contact;  // index into the pair or wall contact list
-  std::vector<std::size_t> body_i, body_j;  // particle slots (body_j unused for walls)
-  std::vector<double> arm_i, arm_j;  // m, centre to contact point
-  void clear() {
-    for (auto* v : {&overlap, &normal, &relative_velocity, &omega_i, &omega_j, &radius_i, &radius_j, &effective_radius,
-                    &effective_mass, &history, &arm_i, &arm_j})
-      v->clear();
-    contact.clear();
-    body_i.clear();
-    body_j.clear();
+      effective_mass, history, force, torque_i, torque_j, arm_i, arm_j;
+  std::vector<std::uint32_t> contact;  // pair slot or wall contact index
+  std::size_t count = 0;
+
+  void prepare(std::size_t capacity, std::size_t stride) {
+    count = 0;
+    if (contact.size() >= capacity) return;
+    for (auto* v : {&overlap, &radius_i, &radius_j, &effective_radius, &effective_mass, &arm_i, &arm_j}) v->resize(capacity);
+    for (auto* v : {&normal, &relative_velocity, &omega_i, &omega_j, &force, &torque_i, &torque_j}) v->resize(3 * capacity);
+    history.resize(stride * capacity);
+    contact.resize(capacity);
   }
-  [[nodiscard]] std::size_t size() const { return contact.size(); }
-  void push_vector(std::vector<double>& target, const Vec3& v) { target.insert(target.end(), {v.x(), v.y(), v.z()}); }
-  void add(std::size_t index, std::size_t i, std::size_t j, double delta, const Vec3& n, const Vec3& v, const Vec3& wi, const Vec3& wj, double ri, double rj,
+  static void put(std::vector<double>& target, std::size_t k, const Vec3& v) {
+    target[3 * k] = v.x();
+    target[3 * k + 1] = v.y();
+    target[3 * k + 2] = v.z();
+  }
+  void add(std::uint32_t index, double delta, const Vec3& n, const Vec3& v, const Vec3& wi, const Vec3& wj, double ri, double rj,
            double r_eff, double m_eff, double ai, double aj, const double* stored_history, std::size_t stride) {
-    contact.push_back(index);
-    body_i.push_back(i);
-    body_j.push_back(j);
-    overlap.push_back(delta);
-    push_vector(normal, n);
-    push_vector(relative_velocity, v);
-    push_vector(omega_i, wi);
-    push_vector(omega_j, wj);
-    radius_i.push_back(ri);
-    radius_j.push_back(rj);
-    effective_radius.push_back(r_eff);
-    effective_mass.push_back(m_eff);
-    arm_i.push_back(ai);
-    arm_j.push_back(aj);
-    history.insert(history.end(), stored_history, stored_history + stride);
+    const std::size_t k = count++;
+    contact[k] = index;
+    overlap[k] = delta;
+    put(normal, k, n);
+    put(relative_velocity, k, v);
+    put(omega_i, k, wi);
+    put(omega_j, k, wj);
+    radius_i[k] = ri;
+    radius_j[k] = rj;
+    effective_radius[k] = r_eff;
+    effective_mass[k] = m_eff;
+    arm_i[k] = ai;
+    arm_j[k] = aj;
+    std::copy_n(stored_history, stride, history.data() + k * stride);
   }
   void compute(const abi::ContactModel& model, double dt, std::size_t stride) {
-    const std::size_t n = size();
-    force.assign(3 * n, 0.0);
-    torque_i.assign(3 * n, 0.0);
-    torque_j.assign(3 * n, 0.0);
-    const abi::ContactBatch batch{n,
+    if (count == 0) return;
+    const abi::ContactBatch batch{count,
                                   dt,
                                   overlap.data(),
                                   normal.data(),
@@ -82,7 +86,7 @@ struct Batch {
                                   torque_j.data()};
     model.compute(batch);
   }
-  [[nodiscard]] Vec3 vector(const std::vector<double>& source, std::size_t k) const {
+  [[nodiscard]] static Vec3 vector(const std::vector<double>& source, std::size_t k) {
     return {source[3 * k], source[3 * k + 1], source[3 * k + 2]};
   }
 };
@@ -92,8 +96,8 @@ struct WallContact {
   GeometryId geometry;
   ParticleId particle;
   std::uint32_t element;
-  std::size_t slot;  // particle slot this step
-  auto key() const { return std::tuple(geometry, particle, element); }
+  std::uint32_t slot;  // particle slot this step
+  [[nodiscard]] auto key() const { return std::tuple(geometry, particle, element); }
 };
 
 struct DetectedContact {
@@ -106,6 +110,20 @@ struct Source {
   MaterialId material;
 };
 
+// Splits [0, n) into `parts` contiguous ranges; range `k` is [begin, end).
+std::pair<std::size_t, std::size_t> chunk(std::size_t n, int parts, int k) {
+  const auto p = static_cast<std::size_t>(parts), i = static_cast<std::size_t>(k);
+  return {n * i / p, n * (i + 1) / p};
+}
+
+int thread_index() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
 }  // namespace
 
 struct Simulation::Impl {
@@ -116,31 +134,38 @@ struct Simulation::Impl {
   std::size_t history_stride = 1;
   double max_range = 0.0;
   double skin = 0.0;
+  int threads = 1;
 
+  // Particle pairs: the half neighbour list and arrays parallel to it.
   NeighbourList neighbours;
-  std::vector<double> pair_history;     // [pairs * stride], parallel to neighbours.partner
-  std::vector<std::uint8_t> pair_active;  // 1 while the pair exerts a force
+  std::vector<std::uint32_t> pair_row;          // slot -> particle i of the pair
+  std::vector<std::uint32_t> incoming_start;    // CSR over particles j: the slots whose partner is j
+  std::vector<std::uint32_t> incoming_slot;
+  std::vector<double> pair_history;             // [pairs * stride]
+  std::vector<std::uint8_t> pair_active;        // 1 while within the model's range
+  std::vector<double> pair_force, pair_torque_i, pair_torque_j;  // [3 pairs], this step
   std::vector<Vec3> position_at_build;
   std::vector<ParticleId> id_at_build;  // slot -> id when the list was built
   bool rebuild_needed = true;
 
+  // Geometry: candidate particles per body (within reach + skin at the last rebuild), and the
+  // bodies' poses then, to rebuild when a body has moved half the skin.
+  std::vector<std::vector<std::uint32_t>> wall_candidates;
+  std::vector<std::pair<Vec3, Quaternion>> pose_at_build;
   std::vector<WallContact> wall_contacts;
   std::vector<double> wall_history;
   std::vector<WallContact> next_wall_contacts;
   std::vector<double> next_wall_history;
   std::vector<DetectedContact> detected;
+  std::vector<std::vector<DetectedContact>> detected_by_thread;
+  std::vector<std::vector<abi::SurfaceContact>> surface_scratch;  // [thread]
   std::vector<abi::NewParticle> fresh = std::vector<abi::NewParticle>(256);
-  std::vector<abi::SurfaceContact> surface_scratch = std::vector<abi::SurfaceContact>(16);
 
-  std::vector<Batch> batches;  // one per pair-table entry
+  std::vector<std::vector<Batch>> pair_batches;  // [thread][pair type]
+  std::vector<Batch> wall_batches;               // [pair type]
+  std::vector<std::size_t> active_by_thread;
   std::size_t active_pairs = 0;
   bool forces_valid = false;
-
-  PairInteraction& interaction(MaterialId a, MaterialId b) {
-    auto& entry = pair_table[a * material_count + b];
-    if (!entry) throw Error(fmt::format("no interaction is defined for material pair ({}, {})", a, b));
-    return *entry;
-  }
 };
 
 Simulation::Simulation(std::shared_ptr<PluginHost> host) : impl_(std::make_unique<Impl>()), host_(std::move(host)) {
@@ -294,7 +319,12 @@ void Simulation::initialise() {
   }
   time_step_ = std::min(time_step_, dt_limit);
   impl.skin = settings_.skin > 0.0 ? settings_.skin : 0.2 * min_radius;
-  impl.batches.assign(impl.pair_table.size(), Batch{});
+  impl.threads = std::max(1, settings_.threads);
+  impl.pair_batches.assign(static_cast<std::size_t>(impl.threads), std::vector<Batch>(impl.pair_table.size()));
+  impl.wall_batches.assign(impl.pair_table.size(), Batch{});
+  impl.active_by_thread.assign(static_cast<std::size_t>(impl.threads), 0);
+  impl.detected_by_thread.assign(static_cast<std::size_t>(impl.threads), {});
+  impl.surface_scratch.assign(static_cast<std::size_t>(impl.threads), std::vector<abi::SurfaceContact>(8));
   initialised_ = true;
   for (auto& observer : impl.observers) observer->on_start(*this);
 }
@@ -313,136 +343,21 @@ void Simulation::step() {
   const Vec3 gravity = settings_.gravity;
   const std::size_t stride = impl.history_stride;
   const std::size_t n_materials = materials_.size();
+  const int threads = impl.threads;
 
-  auto compute_forces = [&] {
-    const std::size_t n = p.size();
-    for (std::size_t k = 0; k < n; ++k) {
-      p.force[k] = p.mass[k] * gravity;
-      p.torque[k].setZero();
-    }
-    for (auto& batch : impl.batches) batch.clear();
-
-    // Particle pairs: gather the ones within their model's range into per-pair-type batches.
-    impl.active_pairs = 0;
-    const auto& list = impl.neighbours;
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::uint32_t s = list.row_start[i]; s < list.row_start[i + 1]; ++s) {
-        const std::size_t j = list.partner[s];
-        const std::size_t type = p.material[i] * n_materials + p.material[j];
-        const PairInteraction& interaction = *impl.pair_table[type];
-        const Vec3 offset = p.position[i] - p.position[j];
-        const double distance_sq = offset.squaredNorm();
-        const double reach = p.radius[i] + p.radius[j] + interaction.range;
-        double* history = impl.pair_history.data() + s * stride;
-        if (distance_sq >= reach * reach) {
-          if (impl.pair_active[s] != 0) {
-            std::fill(history, history + stride, 0.0);  // the contact ended: forget it
-            impl.pair_active[s] = 0;
-          }
-          continue;
-        }
-        impl.pair_active[s] = 1;
-        const double distance = std::sqrt(distance_sq);
-        const Vec3 normal = distance > 0.0 ? Vec3(offset / distance) : Vec3::UnitZ();
-        const double overlap = p.radius[i] + p.radius[j] - distance;
-        const double arm_i = p.radius[i] - 0.5 * overlap, arm_j = p.radius[j] - 0.5 * overlap;
-        const Vec3 relative = p.velocity[i] - p.velocity[j] - (arm_i * p.angular_velocity[i] + arm_j * p.angular_velocity[j]).cross(normal);
-        impl.batches[type].add(s, i, j, overlap, normal, relative, p.angular_velocity[i], p.angular_velocity[j], p.radius[i], p.radius[j],
-                               effective(p.radius[i], p.radius[j]), effective(p.mass[i], p.mass[j]), arm_i, arm_j, history, stride);
-      }
-    }
-    for (std::size_t type = 0; type < impl.batches.size(); ++type) {
-      Batch& batch = impl.batches[type];
-      if (batch.size() == 0) continue;
-      batch.compute(*impl.pair_table[type]->model, dt, stride);
-      for (std::size_t c = 0; c < batch.size(); ++c) {
-        const std::size_t s = batch.contact[c];
-        std::copy_n(batch.history.data() + c * stride, stride, impl.pair_history.data() + s * stride);
-        const std::size_t i = batch.body_i[c], j = batch.body_j[c];
-        const Vec3 f = batch.vector(batch.force, c);
-        const Vec3 moment = batch.vector(batch.normal, c).cross(f);
-        p.force[i] += f;
-        p.force[j] -= f;
-        p.torque[i] += batch.vector(batch.torque_i, c) - batch.arm_i[c] * moment;
-        p.torque[j] += batch.vector(batch.torque_j, c) - batch.arm_j[c] * moment;
-        if (f.squaredNorm() > 0.0 || batch.overlap[c] > 0.0) ++impl.active_pairs;
-      }
-      batch.clear();
-    }
-
-    // Geometry: detect this step's contacts, carry their history over by key.
-    impl.next_wall_contacts.clear();
-    std::vector<abi::SurfaceContact>& found = impl.surface_scratch;
-    auto& detected = impl.detected;
-    detected.clear();
-    for (GeometryId g = 0; g < geometry_.size(); ++g) {
-      const GeometryBody& body = geometry_[g];
-      double lower[3], upper[3];
-      body.shape->bounds(lower, upper);
-      for (std::size_t k = 0; k < n; ++k) {
-        const Vec3 local = body.to_local(p.position[k]);
-        const double range = impl.pair_table[p.material[k] * n_materials + body.material]->range;
-        const double reach = p.radius[k] + range;
-        bool outside = false;
-        for (int d = 0; d < 3; ++d) outside = outside || local[d] + reach < lower[d] || local[d] - reach > upper[d];
-        if (outside) continue;
-        std::size_t count = body.shape->find_contacts(local.data(), p.radius[k], range, found.data(), found.size());
-        if (count > found.size()) {
-          found.resize(count);
-          count = body.shape->find_contacts(local.data(), p.radius[k], range, found.data(), found.size());
-        }
-        for (std::size_t c = 0; c < count; ++c) detected.push_back({{g, p.id[k], found[c].element, k}, found[c]});
-      }
-    }
-    std::stable_sort(detected.begin(), detected.end(), [](const DetectedContact& a, const DetectedContact& b) { return a.key.key() < b.key.key(); });
-    impl.next_wall_history.assign(detected.size() * stride, 0.0);
-    {
-      std::size_t old = 0;
-      for (std::size_t c = 0; c < detected.size(); ++c) {
-        const auto key = detected[c].key.key();
-        while (old < impl.wall_contacts.size() && impl.wall_contacts[old].key() < key) ++old;
-        if (old < impl.wall_contacts.size() && impl.wall_contacts[old].key() == key)
-          std::copy_n(impl.wall_history.data() + old * stride, stride, impl.next_wall_history.data() + c * stride);
-        impl.next_wall_contacts.push_back(detected[c].key);
-      }
-    }
-    for (std::size_t c = 0; c < detected.size(); ++c) {
-      const WallContact& contact = detected[c].key;
-      const GeometryBody& body = geometry_[contact.geometry];
-      const std::size_t k = contact.slot;
-      const abi::SurfaceContact& s = detected[c].surface;
-      const Vec3 point = body.to_world(Vec3(s.point[0], s.point[1], s.point[2]));
-      const Vec3 normal = body.direction_to_world(Vec3(s.normal[0], s.normal[1], s.normal[2]));
-      const double arm = p.radius[k] - s.overlap;
-      const Vec3 relative = p.velocity[k] - arm * p.angular_velocity[k].cross(normal) - body.surface_velocity(point);
-      const std::size_t type = p.material[k] * n_materials + body.material;
-      impl.batches[type].add(c, k, k, s.overlap, normal, relative, p.angular_velocity[k], body.angular_velocity, p.radius[k], 0.0,
-                             p.radius[k], p.mass[k], arm, 0.0, impl.next_wall_history.data() + c * stride, stride);
-    }
-    for (auto& body : geometry_) body.force.setZero(), body.torque.setZero();
-    for (std::size_t type = 0; type < impl.batches.size(); ++type) {
-      Batch& batch = impl.batches[type];
-      if (batch.size() == 0) continue;
-      batch.compute(*impl.pair_table[type]->model, dt, stride);
-      for (std::size_t b = 0; b < batch.size(); ++b) {
-        const std::size_t c = batch.contact[b];
-        std::copy_n(batch.history.data() + b * stride, stride, impl.next_wall_history.data() + c * stride);
-        const WallContact& contact = detected[c].key;
-        GeometryBody& body = geometry_[contact.geometry];
-        const std::size_t k = contact.slot;
-        const Vec3 f = batch.vector(batch.force, b);
-        const Vec3 normal = batch.vector(batch.normal, b);
-        p.force[k] += f;
-        p.torque[k] += batch.vector(batch.torque_i, b) - batch.arm_i[b] * normal.cross(f);
-        const Vec3 point = p.position[k] - batch.arm_i[b] * normal;
-        body.force -= f;
-        body.torque += (point - body.position).cross(-f) + batch.vector(batch.torque_j, b);
-      }
-      batch.clear();
-    }
-    std::swap(impl.wall_contacts, impl.next_wall_contacts);
-    std::swap(impl.wall_history, impl.next_wall_history);
-    impl.forces_valid = true;
+  // Reach (m) of a body's contacts with particles: the largest sphere plus the model's range.
+  auto body_reach = [&](const GeometryBody& body, std::size_t k) {
+    return p.radius[k] + impl.pair_table[p.material[k] * n_materials + body.material]->range;
+  };
+  auto body_moves = [](const GeometryBody& body) {
+    return body.dynamics.has_value() || body.velocity.squaredNorm() > 0.0 || body.angular_velocity.squaredNorm() > 0.0;
+  };
+  auto bounded = [](const GeometryBody& body) {
+    double lower[3], upper[3];
+    body.shape->bounds(lower, upper);
+    for (int d = 0; d < 3; ++d)
+      if (!std::isfinite(lower[d]) || !std::isfinite(upper[d])) return false;
+    return true;
   };
 
   auto rebuild = [&] {
@@ -454,9 +369,8 @@ void Simulation::step() {
     std::vector<Carried> carried;
     const auto& old_list = impl.neighbours;
     if (!impl.pair_active.empty())
-      for (std::size_t i = 0; i + 1 < old_list.row_start.size(); ++i)
-        for (std::uint32_t s = old_list.row_start[i]; s < old_list.row_start[i + 1]; ++s)
-          if (impl.pair_active[s] != 0) carried.push_back({impl.id_at_build[i], impl.id_at_build[old_list.partner[s]], s * stride});
+      for (std::size_t s = 0; s < old_list.partner.size(); ++s)
+        if (impl.pair_active[s] != 0) carried.push_back({impl.id_at_build[impl.pair_row[s]], impl.id_at_build[old_list.partner[s]], s * stride});
     std::vector<double> old_history = std::move(impl.pair_history);
 
     // Remove particles that left the domain.
@@ -472,20 +386,58 @@ void Simulation::step() {
     }
     impl.neighbours.build(p.position, p.radius, impl.max_range + impl.skin);
     const auto& list = impl.neighbours;
-    impl.pair_history.assign(list.pair_count() * stride, 0.0);
-    impl.pair_active.assign(list.pair_count(), 0);
+    const std::size_t pairs = list.pair_count(), n = p.size();
+    impl.pair_history.assign(pairs * stride, 0.0);
+    impl.pair_active.assign(pairs, 0);
+    impl.pair_force.assign(3 * pairs, 0.0);
+    impl.pair_torque_i.assign(3 * pairs, 0.0);
+    impl.pair_torque_j.assign(3 * pairs, 0.0);
+    impl.pair_row.resize(pairs);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t s = list.row_start[i]; s < list.row_start[i + 1]; ++s) impl.pair_row[s] = static_cast<std::uint32_t>(i);
+    // The transpose, so each particle gathers its forces itself, in a fixed order.
+    impl.incoming_start.assign(n + 1, 0);
+    for (std::uint32_t j : list.partner) ++impl.incoming_start[j + 1];
+    for (std::size_t j = 0; j < n; ++j) impl.incoming_start[j + 1] += impl.incoming_start[j];
+    impl.incoming_slot.resize(pairs);
+    {
+      std::vector<std::uint32_t> fill(impl.incoming_start.begin(), impl.incoming_start.end() - 1);
+      for (std::size_t s = 0; s < pairs; ++s) impl.incoming_slot[fill[list.partner[s]]++] = static_cast<std::uint32_t>(s);
+    }
     auto by_ids = [](const Carried& x, const Carried& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); };
     if (!std::is_sorted(carried.begin(), carried.end(), by_ids)) std::sort(carried.begin(), carried.end(), by_ids);
     std::size_t next = 0;
-    for (std::size_t i = 0; i + 1 < list.row_start.size() && next < carried.size(); ++i)
-      for (std::uint32_t s = list.row_start[i]; s < list.row_start[i + 1] && next < carried.size(); ++s) {
-        const Carried key{p.id[i], p.id[list.partner[s]], 0};
-        while (next < carried.size() && by_ids(carried[next], key)) ++next;
-        if (next < carried.size() && !by_ids(key, carried[next])) {
-          std::copy_n(old_history.data() + carried[next].offset, stride, impl.pair_history.data() + s * stride);
-          impl.pair_active[s] = 1;
-        }
+    for (std::size_t s = 0; s < pairs && next < carried.size(); ++s) {
+      const Carried key{p.id[impl.pair_row[s]], p.id[list.partner[s]], 0};
+      while (next < carried.size() && by_ids(carried[next], key)) ++next;
+      if (next < carried.size() && !by_ids(key, carried[next])) {
+        std::copy_n(old_history.data() + carried[next].offset, stride, impl.pair_history.data() + s * stride);
+        impl.pair_active[s] = 1;
       }
+    }
+    // Geometry candidates: particles that can touch a body before the next rebuild.
+    impl.wall_candidates.assign(geometry_.size(), {});
+    impl.pose_at_build.clear();
+    for (GeometryId g = 0; g < geometry_.size(); ++g) {
+      const GeometryBody& body = geometry_[g];
+      impl.pose_at_build.emplace_back(body.position, body.orientation);
+      auto& candidates = impl.wall_candidates[g];
+      // An unbounded body that moves (a tilting plane) is checked against everything.
+      const bool check_all = body_moves(body) && !bounded(body);
+      double lower[3], upper[3];
+      body.shape->bounds(lower, upper);
+      const Eigen::Matrix3d to_local = body.orientation.conjugate().toRotationMatrix();
+      for (std::size_t k = 0; k < n; ++k) {
+        if (!check_all) {
+          const Vec3 local = to_local * (p.position[k] - body.position);
+          const double reach = body_reach(body, k) + impl.skin;
+          bool outside = false;
+          for (int d = 0; d < 3; ++d) outside = outside || local[d] + reach < lower[d] || local[d] - reach > upper[d];
+          if (outside) continue;
+        }
+        candidates.push_back(static_cast<std::uint32_t>(k));
+      }
+    }
     impl.position_at_build = p.position;
     impl.id_at_build = p.id;
     impl.rebuild_needed = false;
@@ -495,10 +447,196 @@ void Simulation::step() {
   auto maybe_rebuild = [&] {
     if (!impl.rebuild_needed) {
       const double limit_sq = 0.25 * impl.skin * impl.skin;
-      for (std::size_t k = 0; k < p.size() && !impl.rebuild_needed; ++k)
-        impl.rebuild_needed = (p.position[k] - impl.position_at_build[k]).squaredNorm() > limit_sq;
+      double worst = 0.0;
+      const std::size_t n = p.size();
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : worst)
+      for (std::size_t k = 0; k < n; ++k) worst = std::max(worst, (p.position[k] - impl.position_at_build[k]).squaredNorm());
+      impl.rebuild_needed = worst > limit_sq;
+      // Bounded bodies move a point of theirs at most |dx| + |dtheta| * (their extent).
+      for (GeometryId g = 0; g < geometry_.size() && !impl.rebuild_needed; ++g) {
+        const GeometryBody& body = geometry_[g];
+        if (!body_moves(body) || !bounded(body)) continue;
+        double lower[3], upper[3];
+        body.shape->bounds(lower, upper);
+        const double extent = std::max(Vec3(lower[0], lower[1], lower[2]).norm(), Vec3(upper[0], upper[1], upper[2]).norm());
+        const auto& [position, orientation] = impl.pose_at_build[g];
+        const double moved = (body.position - position).norm() + body.orientation.angularDistance(orientation) * extent;
+        impl.rebuild_needed = moved > 0.5 * impl.skin;
+      }
     }
     if (impl.rebuild_needed) rebuild();
+  };
+
+  auto compute_forces = [&] {
+    const std::size_t n = p.size();
+    const auto& list = impl.neighbours;
+    const std::size_t pairs = list.pair_count();
+
+    // Pairs: each thread gathers the contacts of a contiguous range of slots into its batches,
+    // calls the models, and writes every slot's force and torques. Each contact is computed on
+    // its own, so the result does not depend on the number of threads.
+#pragma omp parallel num_threads(threads)
+    {
+      const int t = thread_index();
+      const auto [first, last] = chunk(pairs, threads, t);
+      auto& batches = impl.pair_batches[static_cast<std::size_t>(t)];
+      for (auto& batch : batches) batch.prepare(last - first, stride);
+      for (std::size_t s = first; s < last; ++s) {
+        const std::size_t i = impl.pair_row[s], j = list.partner[s];
+        const std::size_t type = p.material[i] * n_materials + p.material[j];
+        const PairInteraction& interaction = *impl.pair_table[type];
+        const Vec3 offset = p.position[i] - p.position[j];
+        const double distance_sq = offset.squaredNorm();
+        const double reach = p.radius[i] + p.radius[j] + interaction.range;
+        double* history = impl.pair_history.data() + s * stride;
+        if (distance_sq >= reach * reach) {
+          if (impl.pair_active[s] != 0) {
+            std::fill(history, history + stride, 0.0);  // the contact ended: forget it
+            impl.pair_active[s] = 0;
+            std::fill_n(impl.pair_force.data() + 3 * s, 3, 0.0);
+            std::fill_n(impl.pair_torque_i.data() + 3 * s, 3, 0.0);
+            std::fill_n(impl.pair_torque_j.data() + 3 * s, 3, 0.0);
+          }
+          continue;
+        }
+        impl.pair_active[s] = 1;
+        const double distance = std::sqrt(distance_sq);
+        const Vec3 normal = distance > 0.0 ? Vec3(offset / distance) : Vec3::UnitZ();
+        const double overlap = p.radius[i] + p.radius[j] - distance;
+        const double arm_i = p.radius[i] - 0.5 * overlap, arm_j = p.radius[j] - 0.5 * overlap;
+        const Vec3 relative = p.velocity[i] - p.velocity[j] - (arm_i * p.angular_velocity[i] + arm_j * p.angular_velocity[j]).cross(normal);
+        batches[type].add(static_cast<std::uint32_t>(s), overlap, normal, relative, p.angular_velocity[i], p.angular_velocity[j],
+                          p.radius[i], p.radius[j], effective(p.radius[i], p.radius[j]), effective(p.mass[i], p.mass[j]), arm_i,
+                          arm_j, history, stride);
+      }
+      std::size_t active = 0;
+      for (std::size_t type = 0; type < batches.size(); ++type) {
+        Batch& batch = batches[type];
+        if (batch.count == 0) continue;
+        batch.compute(*impl.pair_table[type]->model, dt, stride);
+        for (std::size_t c = 0; c < batch.count; ++c) {
+          const std::size_t s = batch.contact[c];
+          std::copy_n(batch.history.data() + c * stride, stride, impl.pair_history.data() + s * stride);
+          const Vec3 f = Batch::vector(batch.force, c);
+          const Vec3 moment = Batch::vector(batch.normal, c).cross(f);
+          Batch::put(impl.pair_force, s, f);
+          Batch::put(impl.pair_torque_i, s, Batch::vector(batch.torque_i, c) - batch.arm_i[c] * moment);
+          Batch::put(impl.pair_torque_j, s, Batch::vector(batch.torque_j, c) - batch.arm_j[c] * moment);
+          if (f.squaredNorm() > 0.0 || batch.overlap[c] > 0.0) ++active;
+        }
+      }
+      impl.active_by_thread[static_cast<std::size_t>(t)] = active;
+
+#pragma omp barrier
+      // Each particle sums its own pair forces, outgoing then incoming, in slot order.
+      const auto [begin, end] = chunk(n, threads, t);
+      for (std::size_t i = begin; i < end; ++i) {
+        Vec3 force = p.mass[i] * gravity, torque = Vec3::Zero();
+        for (std::uint32_t s = list.row_start[i]; s < list.row_start[i + 1]; ++s) {
+          if (impl.pair_active[s] == 0) continue;
+          force += Batch::vector(impl.pair_force, s);
+          torque += Batch::vector(impl.pair_torque_i, s);
+        }
+        for (std::uint32_t k = impl.incoming_start[i]; k < impl.incoming_start[i + 1]; ++k) {
+          const std::uint32_t s = impl.incoming_slot[k];
+          if (impl.pair_active[s] == 0) continue;
+          force -= Batch::vector(impl.pair_force, s);
+          torque += Batch::vector(impl.pair_torque_j, s);
+        }
+        p.force[i] = force;
+        p.torque[i] = torque;
+      }
+
+      // Geometry: detect this step's contacts among each body's candidates.
+      auto& found_here = impl.detected_by_thread[static_cast<std::size_t>(t)];
+      found_here.clear();
+      auto& found = impl.surface_scratch[static_cast<std::size_t>(t)];
+      for (GeometryId g = 0; g < geometry_.size(); ++g) {
+        const GeometryBody& body = geometry_[g];
+        const auto& candidates = impl.wall_candidates[g];
+        const Eigen::Matrix3d to_local = body.orientation.conjugate().toRotationMatrix();
+        const auto [c_begin, c_end] = chunk(candidates.size(), threads, t);
+        for (std::size_t c = c_begin; c < c_end; ++c) {
+          const std::size_t k = candidates[c];
+          const Vec3 local = to_local * (p.position[k] - body.position);
+          const double range = impl.pair_table[p.material[k] * n_materials + body.material]->range;
+          std::size_t count = body.shape->find_contacts(local.data(), p.radius[k], range, found.data(), found.size());
+          if (count > found.size()) {
+            found.resize(count);
+            count = body.shape->find_contacts(local.data(), p.radius[k], range, found.data(), found.size());
+          }
+          for (std::size_t e = 0; e < count; ++e)
+            found_here.push_back({{g, p.id[k], found[e].element, static_cast<std::uint32_t>(k)}, found[e]});
+        }
+      }
+    }
+    impl.active_pairs = 0;
+    for (std::size_t a : impl.active_by_thread) impl.active_pairs += a;
+
+    // Wall contacts in (body, particle, element) order, whatever the thread count.
+    auto& detected = impl.detected;
+    detected.clear();
+    for (GeometryId g = 0; g < geometry_.size(); ++g)
+      for (const auto& part : impl.detected_by_thread)
+        for (const auto& d : part)
+          if (d.key.geometry == g) detected.push_back(d);
+    auto by_key = [](const DetectedContact& x, const DetectedContact& y) { return x.key.key() < y.key.key(); };
+    if (!std::is_sorted(detected.begin(), detected.end(), by_key)) std::stable_sort(detected.begin(), detected.end(), by_key);
+    impl.next_wall_contacts.clear();
+    impl.next_wall_history.assign(detected.size() * stride, 0.0);
+    for (std::size_t c = 0, old = 0; c < detected.size(); ++c) {
+      const auto key = detected[c].key.key();
+      while (old < impl.wall_contacts.size() && impl.wall_contacts[old].key() < key) ++old;
+      if (old < impl.wall_contacts.size() && impl.wall_contacts[old].key() == key)
+        std::copy_n(impl.wall_history.data() + old * stride, stride, impl.next_wall_history.data() + c * stride);
+      impl.next_wall_contacts.push_back(detected[c].key);
+    }
+    for (auto& batch : impl.wall_batches) batch.prepare(detected.size(), stride);
+    for (std::size_t c = 0; c < detected.size(); ++c) {
+      const WallContact& contact = detected[c].key;
+      const GeometryBody& body = geometry_[contact.geometry];
+      const std::size_t k = contact.slot;
+      const abi::SurfaceContact& s = detected[c].surface;
+      const Vec3 point = body.to_world(Vec3(s.point[0], s.point[1], s.point[2]));
+      const Vec3 normal = body.direction_to_world(Vec3(s.normal[0], s.normal[1], s.normal[2]));
+      const double arm = p.radius[k] - s.overlap;
+      const Vec3 relative = p.velocity[k] - arm * p.angular_velocity[k].cross(normal) - body.surface_velocity(point);
+      impl.wall_batches[p.material[k] * n_materials + body.material].add(
+          static_cast<std::uint32_t>(c), s.overlap, normal, relative, p.angular_velocity[k], body.angular_velocity, p.radius[k], 0.0,
+          p.radius[k], p.mass[k], arm, 0.0, impl.next_wall_history.data() + c * stride, stride);
+    }
+    for (auto& body : geometry_) body.force.setZero(), body.torque.setZero();
+    for (std::size_t type = 0; type < impl.wall_batches.size(); ++type) {
+      Batch& batch = impl.wall_batches[type];
+      if (batch.count == 0) continue;
+      batch.compute(*impl.pair_table[type]->model, dt, stride);
+      for (std::size_t b = 0; b < batch.count; ++b) {
+        const std::size_t c = batch.contact[b];
+        std::copy_n(batch.history.data() + b * stride, stride, impl.next_wall_history.data() + c * stride);
+        const WallContact& contact = detected[c].key;
+        GeometryBody& body = geometry_[contact.geometry];
+        const std::size_t k = contact.slot;
+        const Vec3 f = Batch::vector(batch.force, b);
+        const Vec3 normal = Batch::vector(batch.normal, b);
+        p.force[k] += f;
+        p.torque[k] += Batch::vector(batch.torque_i, b) - batch.arm_i[b] * normal.cross(f);
+        const Vec3 point = p.position[k] - batch.arm_i[b] * normal;
+        body.force -= f;
+        body.torque += (point - body.position).cross(-f) + Batch::vector(batch.torque_j, b);
+      }
+    }
+    std::swap(impl.wall_contacts, impl.next_wall_contacts);
+    std::swap(impl.wall_history, impl.next_wall_history);
+    impl.forces_valid = true;
+  };
+
+  auto kick = [&](double half_dt) {
+    const std::size_t n = p.size();
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (std::size_t k = 0; k < n; ++k) {
+      if ((p.flags[k] & particle_fixed_translation) == 0) p.velocity[k] += (half_dt / p.mass[k]) * p.force[k];
+      if ((p.flags[k] & particle_fixed_rotation) == 0) p.angular_velocity[k] += (half_dt / p.inertia[k]) * p.torque[k];
+    }
   };
 
   if (!impl.forces_valid) {
@@ -507,10 +645,11 @@ void Simulation::step() {
   }
 
   // First half kick and drift.
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    if ((p.flags[k] & particle_fixed_translation) == 0) p.velocity[k] += (0.5 * dt / p.mass[k]) * p.force[k];
-    if ((p.flags[k] & particle_fixed_rotation) == 0) p.angular_velocity[k] += (0.5 * dt / p.inertia[k]) * p.torque[k];
-    p.position[k] += dt * p.velocity[k];
+  kick(0.5 * dt);
+  {
+    const std::size_t n = p.size();
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (std::size_t k = 0; k < n; ++k) p.position[k] += dt * p.velocity[k];
   }
   for (auto& body : geometry_) {
     body.kick(0.5 * dt, gravity);
@@ -537,10 +676,7 @@ void Simulation::step() {
   compute_forces();
 
   // Second half kick.
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    if ((p.flags[k] & particle_fixed_translation) == 0) p.velocity[k] += (0.5 * dt / p.mass[k]) * p.force[k];
-    if ((p.flags[k] & particle_fixed_rotation) == 0) p.angular_velocity[k] += (0.5 * dt / p.inertia[k]) * p.torque[k];
-  }
+  kick(0.5 * dt);
   for (auto& body : geometry_) body.kick(0.5 * dt, gravity);
   for (auto& observer : impl.observers) observer->on_step(*this);
 }

@@ -53,6 +53,21 @@ TEST_SUITE("pour") {
       return scene.simulation->particles().position;
     };
     const auto a = run(4), b = run(4), c = run(5);
+    // Forces are summed per particle in a fixed order, so threads change nothing either.
+    auto threaded = [&](int threads) {
+      auto options = small;
+      options.push_back("seed=4");
+      tilth::SceneOptions scene_options;
+      scene_options.plugins = tilth::testing::build_tree_plugins();
+      scene_options.set = options;
+      scene_options.set.emplace_back("output.progress=false");
+      scene_options.threads = threads;
+      auto scene = tilth::load_scene(std::filesystem::path(TILTH_SOURCE_DIR) / "examples" / "scenes" / "pour.yaml", scene_options);
+      (void)scene.simulation->run(scene.stop);
+      return scene.simulation->particles().position;
+    };
+    CHECK(threaded(2) == a);
+    CHECK(threaded(3) == a);
     REQUIRE(a.size() == b.size());
     bool identical = true;
     for (std::size_t k = 0; k < a.size(); ++k) identical = identical && a[k] == b[k];

@@ -577,14 +577,38 @@ CorePacking measure_core_packing(std::span<const Vec3> centres, std::span<const 
     const double dy = centres[i].y() - axis.y();
     const double v = sphere_in_cylinder(radii[i], centres[i].z() - base_height, std::hypot(dx, dy), radius,
                                         height_low, height_high);
-    if (v > 0.0) {
-      double psi = std::atan2(dy, dx);
-      if (psi < 0.0) {
-        psi += 2.0 * pi;
-      }
-      const auto k = std::min(static_cast<std::size_t>(sectors - 1), static_cast<std::size_t>(psi / sector_width));
-      volume[k] += v;
+    if (v <= 0.0) {
+      continue;
     }
+    const double d = std::hypot(dx, dy);
+    double psi = std::atan2(dy, dx);
+    if (psi < 0.0) {
+      psi += 2.0 * pi;
+    }
+    const auto n = static_cast<std::size_t>(sectors);
+    const auto k = std::min(n - 1, static_cast<std::size_t>(psi / sector_width));
+    if (n == 1) {
+      volume[0] += v;
+      continue;
+    }
+    // A sphere astride a sector boundary is shared by the cap beyond the boundary's plane (the
+    // boundary is a half-plane from the axis; away from the axis it cuts the sphere as a
+    // plane). Counting it whole in its centre's sector would make the sd over sectors measure
+    // where lattice rows meet the boundaries rather than how the packing varies.
+    const auto beyond = [&](double s) {  // fraction of the sphere beyond a plane s (>= 0) from its centre
+      if (s >= radii[i]) {
+        return 0.0;
+      }
+      const double a = radii[i] - s;
+      return a * a * (2.0 * radii[i] + s) / (4.0 * radii[i] * radii[i] * radii[i]);
+    };
+    const double lower = static_cast<double>(k) * sector_width;
+    const double f_lo = std::cos(psi - lower) > 0.0 ? beyond(d * std::sin(psi - lower)) : 0.0;
+    const double f_hi = std::cos(lower + sector_width - psi) > 0.0 ? beyond(d * std::sin(lower + sector_width - psi)) : 0.0;
+    const double scale = f_lo + f_hi > 1.0 ? 1.0 / (f_lo + f_hi) : 1.0;  // only for spheres on the axis
+    volume[(k + n - 1) % n] += v * f_lo * scale;
+    volume[(k + 1) % n] += v * f_hi * scale;
+    volume[k] += v * (1.0 - (f_lo + f_hi) * scale);
   }
   const double cylinder = pi * radius * radius * (height_high - height_low);
   const double total = std::accumulate(volume.begin(), volume.end(), 0.0);

@@ -132,7 +132,7 @@ Silhouette render_pile_silhouette(std::span<const Vec3> centres, std::span<const
   constexpr int margin = 2;  // empty pixels around the pile, so that its outline never touches the image edge
   const double width_d = std::ceil((u_hi - u_lo) / pixel) + 2.0 * margin;
   const double height_d = std::ceil(v_hi / pixel) + margin;
-  constexpr double max_pixels = 4.0e8;
+  constexpr double max_pixels = 1.0e8;  // 100 MB of mask
   if (width_d * height_d > max_pixels || width_d > std::numeric_limits<int>::max() / 4 ||
       height_d > std::numeric_limits<int>::max() / 4) {
     throw Error(fmt::format("pile silhouette: the particles span {:.4g} m x {:.4g} m, {:.0f} x {:.0f} pixels of "

@@ -33,6 +33,7 @@ struct SimulationSettings {
   double skin = 0.0;                          // m; 0 = a tenth of the smallest particle diameter
   // Particles whose centre leaves this box are removed (when set).
   std::optional<std::pair<Vec3, Vec3>> domain;
+  // Threads the step uses (OpenMP), never more. Results are the same bit for bit for any count.
   int threads = 1;
 };
 

@@ -44,7 +44,8 @@ struct PhotoOptions {
   std::optional<double> metres_per_pixel;
   std::optional<ReferenceLength> reference;
   // The image row whose top edge is the base line (rows at and below it are the plate and are
-  // ignored); nullopt = the row below the lowest pixel of the largest pile-coloured region.
+  // ignored); nullopt = the row below the lowest pixel of the largest pile-coloured region,
+  // which is right when the plate is not of the pile's shade (else give the row).
   std::optional<int> base_row;
   // The axis as a continuous column coordinate; nullopt = estimated from the pile silhouette.
   std::optional<double> axis_column;

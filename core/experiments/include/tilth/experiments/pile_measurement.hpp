@@ -7,7 +7,14 @@
 // From a binary side silhouette onward there is one code path, measure_profile():
 //   silhouette -> the pile's connected component standing on the base
 //   -> split at the axis into left and right halves
-//   -> outer boundary contour: per image row, the outermost pile pixel on each side
+//   -> outer boundary contour: per image row, the outermost pile pixel on each side (why rows
+//      and not column-wise heights: a flank is a monotone function h(r), so it is equally the
+//      function r(h) that one point per row samples; the fit window is a band of heights, so
+//      with rows it selects points by the regressor and the fit of u on h stays unbiased,
+//      whereas heights per column chosen by their own value would be a truncated regression,
+//      biased flat. Rows are fewer than columns below 45 deg, but a pile still spans
+//      H / pixel >= 4 H / R of them. The sector fit below starts from r bins and so fits h(r),
+//      choosing its bins by r for the same reason.)
 //   -> least-squares line through the boundary points whose heights lie in the fit window
 //      (10 % .. 90 % of the pile height by default, never below the toe exclusion height)
 //   -> angle = atan|k| per side, k = dh/du of the fitted line; mean of left and right.
@@ -170,7 +177,8 @@ struct CorePacking {
   double height_high = not_measured;   // m above the base
   // Solid volume fraction in the cylinder: the exact volume of every sphere inside it (spheres
   // cut by the wall integrated in height over their circle-circle lens). sd: over `sectors`
-  // equal azimuthal sectors of the cylinder, each sphere counted in the sector of its centre.
+  // equal azimuthal sectors of the cylinder; a sphere astride a sector boundary is shared
+  // between the two sectors by the spherical cap beyond the boundary plane.
   Estimate solid_fraction;
   Estimate bulk_density;               // kg/m^3: solid_fraction * particle density (NaN without a density)
 };

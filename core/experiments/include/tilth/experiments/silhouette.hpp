@@ -57,7 +57,7 @@ struct SilhouetteView {
 // The image spans the discs plus a 2-pixel margin at the sides and top; the base line lies
 // along the bottom edge (base_row == height); parts of spheres below the base are cut off.
 // Throws tilth::Error for empty or mismatched input, non-finite or non-positive values, a
-// pixel coarser than R_min / 4, or a silhouette larger than 400 million pixels (a particle far
+// pixel coarser than R_min / 4, or a silhouette larger than 100 million pixels (a particle far
 // from the pile: remove escaped particles first).
 [[nodiscard]] Silhouette render_pile_silhouette(std::span<const Vec3> centres, std::span<const double> radii,
                                                 const SilhouetteView& view);
