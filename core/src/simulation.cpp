@@ -28,6 +28,11 @@ struct PairInteraction {
   double range = 0.0;  // m, for the largest effective radius in the world
 };
 
+// Copies a contact's few history doubles; a plain loop, as memmove calls cost more than the copy.
+inline void copy_history(const double* from, std::size_t stride, double* to) {
+  for (std::size_t k = 0; k < stride; ++k) to[k] = from[k];
+}
+
 // Buffers of one batch of contacts, reused from step to step so that a warm run allocates
 // nothing; entries are written by index up to `count`.
 struct Batch {
@@ -64,7 +69,7 @@ struct Batch {
     effective_mass[k] = m_eff;
     arm_i[k] = ai;
     arm_j[k] = aj;
-    std::copy_n(stored_history, stride, history.data() + k * stride);
+    copy_history(stored_history, stride, history.data() + k * stride);
   }
   void compute(const abi::ContactModel& model, double dt, std::size_t stride) {
     if (count == 0) return;
@@ -157,8 +162,9 @@ struct Simulation::Impl {
   std::vector<WallContact> next_wall_contacts;
   std::vector<double> next_wall_history;
   std::vector<DetectedContact> detected;
-  std::vector<std::vector<DetectedContact>> detected_by_thread;
+  std::vector<std::vector<std::vector<DetectedContact>>> detected_by_thread;  // [thread][body]
   std::vector<std::vector<abi::SurfaceContact>> surface_scratch;  // [thread]
+  std::vector<Eigen::Matrix3d> to_world;  // [body] this step's rotation
   std::vector<abi::NewParticle> fresh = std::vector<abi::NewParticle>(256);
 
   std::vector<std::vector<Batch>> pair_batches;  // [thread][pair type]
@@ -516,7 +522,7 @@ void Simulation::step() {
         batch.compute(*impl.pair_table[type]->model, dt, stride);
         for (std::size_t c = 0; c < batch.count; ++c) {
           const std::size_t s = batch.contact[c];
-          std::copy_n(batch.history.data() + c * stride, stride, impl.pair_history.data() + s * stride);
+          copy_history(batch.history.data() + c * stride, stride, impl.pair_history.data() + s * stride);
           const Vec3 f = Batch::vector(batch.force, c);
           const Vec3 moment = Batch::vector(batch.normal, c).cross(f);
           Batch::put(impl.pair_force, s, f);
@@ -548,14 +554,16 @@ void Simulation::step() {
       }
 
       // Geometry: detect this step's contacts among each body's candidates.
-      auto& found_here = impl.detected_by_thread[static_cast<std::size_t>(t)];
-      found_here.clear();
+      auto& found_by_body = impl.detected_by_thread[static_cast<std::size_t>(t)];
+      found_by_body.resize(geometry_.size());
       auto& found = impl.surface_scratch[static_cast<std::size_t>(t)];
       for (GeometryId g = 0; g < geometry_.size(); ++g) {
         const GeometryBody& body = geometry_[g];
         const auto& candidates = impl.wall_candidates[g];
         const Eigen::Matrix3d to_local = body.orientation.conjugate().toRotationMatrix();
         const auto [c_begin, c_end] = chunk(candidates.size(), threads, t);
+        auto& found_here = found_by_body[g];
+        found_here.clear();
         for (std::size_t c = c_begin; c < c_end; ++c) {
           const std::size_t k = candidates[c];
           const Vec3 local = to_local * (p.position[k] - body.position);
@@ -577,9 +585,7 @@ void Simulation::step() {
     auto& detected = impl.detected;
     detected.clear();
     for (GeometryId g = 0; g < geometry_.size(); ++g)
-      for (const auto& part : impl.detected_by_thread)
-        for (const auto& d : part)
-          if (d.key.geometry == g) detected.push_back(d);
+      for (const auto& by_body : impl.detected_by_thread) detected.insert(detected.end(), by_body[g].begin(), by_body[g].end());
     auto by_key = [](const DetectedContact& x, const DetectedContact& y) { return x.key.key() < y.key.key(); };
     if (!std::is_sorted(detected.begin(), detected.end(), by_key)) std::stable_sort(detected.begin(), detected.end(), by_key);
     impl.next_wall_contacts.clear();
@@ -588,17 +594,20 @@ void Simulation::step() {
       const auto key = detected[c].key.key();
       while (old < impl.wall_contacts.size() && impl.wall_contacts[old].key() < key) ++old;
       if (old < impl.wall_contacts.size() && impl.wall_contacts[old].key() == key)
-        std::copy_n(impl.wall_history.data() + old * stride, stride, impl.next_wall_history.data() + c * stride);
+        copy_history(impl.wall_history.data() + old * stride, stride, impl.next_wall_history.data() + c * stride);
       impl.next_wall_contacts.push_back(detected[c].key);
     }
     for (auto& batch : impl.wall_batches) batch.prepare(detected.size(), stride);
+    impl.to_world.clear();
+    for (const auto& body : geometry_) impl.to_world.push_back(body.orientation.toRotationMatrix());
     for (std::size_t c = 0; c < detected.size(); ++c) {
       const WallContact& contact = detected[c].key;
       const GeometryBody& body = geometry_[contact.geometry];
+      const Eigen::Matrix3d& rotation = impl.to_world[contact.geometry];
       const std::size_t k = contact.slot;
       const abi::SurfaceContact& s = detected[c].surface;
-      const Vec3 point = body.to_world(Vec3(s.point[0], s.point[1], s.point[2]));
-      const Vec3 normal = body.direction_to_world(Vec3(s.normal[0], s.normal[1], s.normal[2]));
+      const Vec3 point = rotation * Vec3(s.point[0], s.point[1], s.point[2]) + body.position;
+      const Vec3 normal = rotation * Vec3(s.normal[0], s.normal[1], s.normal[2]);
       const double arm = p.radius[k] - s.overlap;
       const Vec3 relative = p.velocity[k] - arm * p.angular_velocity[k].cross(normal) - body.surface_velocity(point);
       impl.wall_batches[p.material[k] * n_materials + body.material].add(
@@ -612,7 +621,7 @@ void Simulation::step() {
       batch.compute(*impl.pair_table[type]->model, dt, stride);
       for (std::size_t b = 0; b < batch.count; ++b) {
         const std::size_t c = batch.contact[b];
-        std::copy_n(batch.history.data() + b * stride, stride, impl.next_wall_history.data() + c * stride);
+        copy_history(batch.history.data() + b * stride, stride, impl.next_wall_history.data() + c * stride);
         const WallContact& contact = detected[c].key;
         GeometryBody& body = geometry_[contact.geometry];
         const std::size_t k = contact.slot;

@@ -3,7 +3,7 @@
 // loose lattice (from a LAMMPS data file, so every engine starts from the same state) fall into
 // a 0.12 m x 0.12 m box and settle. Prints a table row and one RESULT line.
 //
-//   settle_benchmark --data FILE [--model hm|jkr] [--steps N] [--threads N] [--surface-energy G]
+//   settle_benchmark --data FILE [--model hm|jkr] [--steps N] [--threads N] [--surface-energy G] [--final FILE]
 #include <tilth/shapes.hpp>
 #include <tilth/simulation.hpp>
 
@@ -23,6 +23,7 @@ struct Options {
   std::uint64_t steps = 20000;
   int threads = 1;
   double surface_energy = 0.4;  // J/m^2, for jkr
+  std::string final_state;      // "x y z r" per sphere at the end, for the shared coordination count
 };
 
 [[noreturn]] void usage(const std::string& why) {
@@ -41,6 +42,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--steps") o.steps = std::stoull(v);
     else if (a == "--threads") o.threads = std::stoi(v);
     else if (a == "--surface-energy") o.surface_energy = std::stod(v);
+    else if (a == "--final") o.final_state = v;
     else usage("unknown option " + a);
   }
   if (o.data.empty()) usage("--data is required");
@@ -123,6 +125,12 @@ int main(int argc, char** argv) try {
   stop.max_steps = o.steps;
   const auto result = simulation.run(stop);
   const std::size_t n = simulation.particles().size();
+  if (!o.final_state.empty()) {
+    std::ofstream out(o.final_state);
+    const auto& p = simulation.particles();
+    for (std::size_t k = 0; k < n; ++k)
+      out << p.position[k].x() << ' ' << p.position[k].y() << ' ' << p.position[k].z() << ' ' << p.radius[k] << '\n';
+  }
   std::printf("RESULT engine=tilth model=%s particles=%zu steps=%llu threads=%d wall_s=%.3f particle_steps_per_s=%.4g coordination=%.3f peak_rss_mb=%.1f rebuilds=%llu\n",
               o.model.c_str(), n, static_cast<unsigned long long>(result.steps), o.threads, result.wall_seconds,
               result.particle_steps_per_second, simulation.mean_coordination(), peak_rss_mb(),

@@ -28,6 +28,8 @@ class HertzMindlin final : public plugin::PairwiseContactModel<HertzMindlin> {
     youngs_ = plugin::effective_youngs_modulus(setup.material_i, setup.material_j);
     shear_ = plugin::effective_shear_modulus(setup.material_i, setup.material_j);
     damping_factor_ = 2.0 * std::sqrt(5.0 / 6.0) * plugin::damping_ratio(restitution);
+    sqrt_2_youngs_ = std::sqrt(2.0 * youngs_);
+    sqrt_8_shear_ = std::sqrt(8.0 * shear_);
   }
   [[nodiscard]] std::size_t history_slots() const noexcept override { return 3; }
 
@@ -41,15 +43,16 @@ class HertzMindlin final : public plugin::PairwiseContactModel<HertzMindlin> {
     const double* v = c.relative_velocity;
     const double v_n = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
     const double root = std::sqrt(c.effective_radius * c.overlap);
-    const double s_n = 2.0 * youngs_ * root;
     const double f_elastic = 4.0 / 3.0 * youngs_ * root * c.overlap;
+    // sqrt(S m*) for S_n = 2 E* root and S_t = 8 G* root share sqrt(root m*).
+    const double root_mass = std::sqrt(root * c.effective_mass);
     // beta <= 0, so damping_factor_ <= 0: the damping force opposes v_n.
-    const double f_normal = f_elastic + damping_factor_ * std::sqrt(s_n * c.effective_mass) * v_n;
+    const double f_normal = f_elastic + damping_factor_ * sqrt_2_youngs_ * root_mass * v_n;
     for (int k = 0; k < 3; ++k) out.force[k] = f_normal * n[k];
 
     const double v_t[3] = {v[0] - v_n * n[0], v[1] - v_n * n[1], v[2] - v_n * n[2]};
     const double s_t = 8.0 * shear_ * root;
-    plugin::TangentialSpring::apply(n, v_t, c.time_step, s_t, damping_factor_ * std::sqrt(s_t * c.effective_mass),
+    plugin::TangentialSpring::apply(n, v_t, c.time_step, s_t, damping_factor_ * sqrt_8_shear_ * root_mass,
                             friction_ * f_elastic, history, out.force);
     if (rolling_friction_ > 0.0) {
       plugin::constant_rolling_torque(rolling_friction_, f_elastic, c.radius_i, c.angular_velocity_i, out.torque_i);
@@ -61,6 +64,7 @@ class HertzMindlin final : public plugin::PairwiseContactModel<HertzMindlin> {
   double youngs_{};          // E* (Pa)
   double shear_{};           // G* (Pa)
   double damping_factor_{};  // 2 sqrt(5/6) beta (<= 0)
+  double sqrt_2_youngs_{}, sqrt_8_shear_{};
   double friction_{};        // mu_s
   double rolling_friction_{};  // mu_r
 };

@@ -19,8 +19,8 @@
 //   rod-drop        the bed: container diameter 60 mm and bed depth 50 mm are both multiplied
 //                   by scale^(1/3), so the bed holds about scale x the paper-size bed's spheres
 //                   (about 6,500 at scale 1 with 1.5 mm spheres); the rod keeps its size.
-//   slope-friction  the lump: round(200 x scale) spheres, poured on a disc of diameter
-//                   32 mm x sqrt(scale) (a lump two to three spheres thick at any scale).
+//   slope-friction  the lump: round(200 x scale) spheres, formed in a mould of diameter
+//                   18 mm x scale^(1/3) (a lump about as high as wide at any scale).
 //
 // From code:
 //   tilth::experiments::ParameterSet set;

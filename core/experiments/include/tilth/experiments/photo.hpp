@@ -9,6 +9,8 @@
 // The photo should be a side view taken level with the base from far away (a long focal
 // length), so that it is close to the orthographic view a simulated pile is rendered with,
 // and cropped or masked so that the pile is the largest region of its shade on the base line.
+// The pixels are taken as stored: an EXIF orientation tag is not applied (stb ignores it), so
+// a camera's portrait photo must be rotated upright before it is measured.
 #include <Eigen/Core>
 #include <filesystem>
 #include <optional>

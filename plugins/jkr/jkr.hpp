@@ -1,0 +1,319 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Hertz–Mindlin with JKR cohesion (EDEM's "Hertz-Mindlin with JKR Cohesion"), the soil–soil
+// reference model, exactly as in the project's physics reference (design/physics.md), which
+// corrects the typos of the seed paper's printed equations (4), (5) and (10).
+//
+// Normal law. gamma: surface energy, a: contact radius; the elastic normal force and the
+// overlap are both given through a:
+//   F_JKR   = -4 sqrt(pi gamma E*) a^(3/2) + 4 E* a^3 / (3 R*)
+//   delta_n = a^2 / R* - sqrt(4 pi gamma a / E*)  =  a^2 / R* - c sqrt(a),  c = sqrt(4 pi gamma / E*)
+// Given delta_n, a is the root on the stable branch: the one above a_c (and above a_m, where
+// d delta_n / da = 0, a_m^3 = pi gamma R*^2 / (4 E*)); for delta_n > delta_c it is unique.
+// Written with s = sqrt(a), the overlap relation is the quartic r(s) = s^4 - c R* s - R* delta_n = 0,
+// convex in s, with the stable root where its slope 4 s^3 - c R* is positive. It is solved by
+// Halley's variant of Newton's method (cubic instead of quadratic convergence for a few more
+// multiplies; plain Newton steps where the curvature correction is large; no pow or cbrt in the
+// loop), started from the previous step's a kept as history, and safeguarded by a bracket that
+// every iterate tightens: a step that would leave the bracket or more than double s, or an
+// iterate on the unstable side, falls back to bisection (or doubling while no upper bound is
+// known), so the iteration cannot diverge. Without usable history (first touch), or when the
+// history is more than about 10 % off (a large jump in one step), it starts from a closed-form
+// estimate instead (one cube root, a few square roots). Measured (tests/physics/test_jkr.cpp):
+// at most 4 iterations from the previous step along collisions at the paper's time step and
+// slow load cycles (2.1-2.4 on average), at most 4 from any start.
+// The force is then evaluated as F_JKR = 2/3 E* a (2 delta_n - c sqrt(a)), the same F_JKR with
+// a^2/R* replaced through the overlap relation, which needs no division by R*.
+//
+// Across a gap the force acts down to the negative overlap delta_c, zero below (EDEM's
+// non-hysteretic behaviour: a force wherever delta_n > delta_c, approaching or separating):
+//   a_c     = [ (9 pi gamma R*^2 / (2 E*)) (3/4 - 1/sqrt(2)) ]^(1/3)
+//   delta_c = a_c^2 / R* - c sqrt(a_c)  =  -kappa R*^(1/3)        (kappa > 0, per material pair)
+//   F_pullout = F_JKR(a_c) = -3/2 pi gamma R*
+// delta_c is tested as delta_n^3 > -kappa^3 R*, so a contact needs no cube root of its R*;
+// interaction_range(R*) reports |delta_c(R*)| for the core's search.
+// Note: a_c lies below a_m, on the unstable side. The stable root at delta_n -> delta_c+ is
+// a_2 ~ 1.08 a_m, where F_JKR = -1.832 pi gamma R*, and along the stable branch F_JKR has its
+// minimum -3 pi gamma R* (at delta_n ~ 0.48 delta_c). So -3/2 pi gamma R* is F_JKR at a = a_c,
+// an identity of the equations, not the force this model exerts at delta_c, nor the largest
+// tensile force in a slow pull-off (that is 3 pi gamma R*).
+//
+// Damping and tangential law of Hertz–Mindlin with stiffnesses from the contact radius:
+//   S_n = 2 E* a,  F_n^d = 2 sqrt(5/6) beta sqrt(S_n m*) v_n      (beta <= 0: opposes v_n)
+//   S_t = 8 G* a,  F_t = -S_t delta_t,  F_t^d = 2 sqrt(5/6) beta sqrt(S_t m*) v_t
+// Coulomb limit |F_t + F_t^d| <= mu_s L (on sliding the spring is truncated so its elastic part
+// equals the limit), where the load L is, with F_JKR the elastic normal force (damping
+// excluded, as in Hertz–Mindlin):
+//   F_JKR >= 0 (compressive):  L = F_JKR
+//   F_JKR <  0 (cohesive):     L = |F_JKR + 2 F_pullout| = |F_JKR| + 3 pi gamma R*
+// i.e. physics.md's rule taken literally with F_pullout = -3/2 pi gamma R* (negative), so a
+// cohesive contact resists shear, the more the harder it is pulled. L jumps from 0 to
+// 3 pi gamma R* where F_JKR changes sign; that is the rule as specified.
+// Rolling friction as in Hertz–Mindlin: tau_i = -mu_r |F_JKR| R_i omega_hat_i (and likewise on j
+// unless j is a wall), with the magnitude of the elastic normal force.
+// gamma = 0 takes Hertz–Mindlin's own expressions, so it agrees with the hertz_mindlin plugin
+// to round-off (bit for bit while the two keep the same expressions).
+//
+// History (4 doubles per contact, all zero at first touch and cleared when delta_n <= delta_c):
+//   [0..2] delta_t, the tangential spring (m), rotated into the current tangent plane each step
+//   [3]    a, the contact radius of the last step (m), the start of the next step's iteration
+// Parameters: restitution (0, 1], friction >= 0, rolling_friction >= 0 (default 0),
+// surface_energy gamma >= 0 (J/m^2; required).
+//
+// Sources: design/physics.md (the equations and worked numbers); K. L. Johnson, K. Kendall,
+// A. D. Roberts, Proc. R. Soc. Lond. A 324 (1971) 301 (the JKR relations); DEM Solutions,
+// EDEM Theory Reference Guide, "Hertz-Mindlin with JKR Cohesion" (delta_c, a_c, F_pullout, the
+// Coulomb load); Halley's iteration, the second-order Householder method (A. S. Householder, The
+// Numerical Treatment of a Single Nonlinear Equation, McGraw-Hill, 1970).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "tilth/plugin/hertzian.hpp"
+
+namespace tilth::plugins {
+
+// Upper limit of the iteration, a safeguard only: a root above delta_c takes at most 4.
+inline constexpr int jkr_max_iterations = 64;
+
+// c = sqrt(4 pi gamma / E*) (m^(1/2)), the adhesive term of the overlap relation.
+inline double jkr_adhesion_coefficient(double youngs, double surface_energy) noexcept {
+  return std::sqrt(4.0 * std::numbers::pi * surface_energy / youngs);
+}
+
+// F_JKR(a) (N) in the printed form.
+inline double jkr_normal_force(double contact_radius, double effective_radius, double youngs, double surface_energy) noexcept {
+  const double a = contact_radius;
+  return -4.0 * std::sqrt(std::numbers::pi * surface_energy * youngs) * a * std::sqrt(a) +
+         4.0 * youngs * a * a * a / (3.0 * effective_radius);
+}
+
+// delta_n(a) (m).
+inline double jkr_overlap(double contact_radius, double effective_radius, double youngs, double surface_energy) noexcept {
+  const double a = contact_radius;
+  return a * a / effective_radius - std::sqrt(4.0 * std::numbers::pi * surface_energy * a / youngs);
+}
+
+// a_c (m), where the force ends.
+inline double jkr_critical_contact_radius(double effective_radius, double youngs, double surface_energy) noexcept {
+  return std::cbrt(9.0 * std::numbers::pi * surface_energy * effective_radius * effective_radius / (2.0 * youngs) *
+                   (0.75 - 1.0 / std::numbers::sqrt2));
+}
+
+// delta_c (m, <= 0): the most negative overlap at which the force still acts.
+inline double jkr_critical_overlap(double effective_radius, double youngs, double surface_energy) noexcept {
+  return jkr_overlap(jkr_critical_contact_radius(effective_radius, youngs, surface_energy), effective_radius, youngs,
+                     surface_energy);
+}
+
+// F_pullout = -3/2 pi gamma R* (N), which equals F_JKR(a_c).
+inline double jkr_pull_off_force(double effective_radius, double surface_energy) noexcept {
+  return -1.5 * std::numbers::pi * surface_energy * effective_radius;
+}
+
+// a_0 = (9 pi gamma R*^2 / E*)^(1/3) (m), where F_JKR = 0 on the stable branch.
+inline double jkr_zero_force_contact_radius(double effective_radius, double youngs, double surface_energy) noexcept {
+  return std::cbrt(9.0 * std::numbers::pi * surface_energy * effective_radius * effective_radius / youngs);
+}
+
+namespace jkr_detail {
+
+// An upper bound of the stable root of s^4 = q s + p. At s = max((2p)^(1/4), (2q)^(1/3)) the left
+// side is at least 2 max(p, q s) >= q s + p, so the root lies below; s <- (q s + p)^(1/4), an
+// increasing map that fixes the root, keeps that an upper bound and tightens it.
+inline double upper_bound(double p, double q) noexcept {
+  const double s = std::max(std::sqrt(std::sqrt(2.0 * std::max(p, 0.0))), std::cbrt(2.0 * q));
+  const double power = q * s + p;
+  return power > 0.0 ? std::sqrt(std::sqrt(power)) : s;
+}
+
+// A start for the stable root without history: within a few per cent of it, so that three
+// iterations follow. Costs a cube root and a few square roots, so it is taken only at first
+// touch or when the history is far off. In units of s_m, where r' = 0 (4 s_m^3 = q), the
+// quartic reads x^4 - 4 x - t = 0 with t = p / s_m^4, and with x = 1 + z:
+// z^2 (6 + 4 z + z^2) = 3 + t. In the gap (t <= 0, 0 <= z < 0.59) two fixed-point steps of
+// z = sqrt((3 + t) / (6 + 4 z + z^2)) from z = 0 are close; in compression the upper bound is.
+inline double fresh_start(double p, double q) noexcept {
+  if (p > 0.0) return upper_bound(p, q);
+  const double s_m = std::cbrt(0.25 * q);
+  const double s_m2 = s_m * s_m;
+  const double excess = std::max(3.0 + p / (s_m2 * s_m2), 0.0);  // 0 at the minimum of the relation
+  double z = std::sqrt(excess / 6.0);
+  z = std::sqrt(excess / (6.0 + z * (4.0 + z)));
+  return s_m * (1.0 + z);
+}
+
+// The stable root s = sqrt(a) of r(s) = s^4 - q s - p (q = c R* > 0, p = R* delta_n), started
+// from `s` (the previous step's). Writes the number of residual evaluations into `iterations`
+// when given. Requires delta_n above the minimum of the overlap relation (delta_c is above it);
+// below it, where no root exists, returns the point of closest approach, where r' = 0.
+inline double stable_root(double p, double q, double s, int* iterations) noexcept {
+  // Relative step below which the next error is under a unit in the last place: Halley's error
+  // is about C e^3 and Newton's K e^2 with C < 200, K < 13 on the stable branch above delta_c.
+  constexpr double halley_tolerance = 5e-7, newton_tolerance = 2e-9;
+  constexpr double bracket_tolerance = 4.0 * std::numeric_limits<double>::epsilon();
+  // A previous value off by more than this (relative Newton step) is replaced by fresh_start:
+  // from there 3 iterations follow, fewer than from a start that far.
+  constexpr double restart_step = 0.1;
+  constexpr double infinity = std::numeric_limits<double>::infinity();
+  // A usable start lies on the stable side (positive slope) and not far above the root (s^4 at
+  // most 16 (q s + p), i.e. s at most twice the fixed point of s <- (q s + p)^(1/4), which also
+  // keeps s^4 finite); anything else (no history: 0; NaN; a stale or corrupted value) starts
+  // fresh.
+  const double guess_cubed = s * s * s;
+  const bool from_history = s > 0.0 && 4.0 * guess_cubed > q && guess_cubed * s < infinity &&
+                            guess_cubed * s <= 16.0 * (q * s + p);
+  if (!from_history) s = fresh_start(p, q);
+  double lower = 0.0, upper = infinity;
+  int count = 0;
+  while (count < jkr_max_iterations) {
+    ++count;
+    const double s2 = s * s;
+    const double residual = s2 * s2 - q * s - p;
+    const double slope = 4.0 * s2 * s - q;
+    // On the stable side (slope > 0) the sign of r tells on which side of the root s lies;
+    // on the unstable side s is below the stable root whatever r says.
+    if (slope > 0.0 && residual >= 0.0)
+      upper = std::min(upper, s);
+    else
+      lower = std::max(lower, s);
+    double next = 0.0;
+    bool converged = false;
+    bool accepted = slope > 0.0;
+    if (accepted) {
+      // Written with one division: Newton's step r/r', Halley's r r' / (r'^2 - r r''/2), r'' = 12 s^2.
+      const double half_curvature = 6.0 * s2 * residual;
+      const double slope2 = slope * slope;
+      if (count == 1 && from_history && std::abs(residual) > restart_step * s * slope) {
+        next = fresh_start(p, q);  // the history is far off: start afresh
+      } else {
+        // Halley near the root (curvature correction under a half); far from it Newton is safer.
+        const bool halley = std::abs(half_curvature) < 0.5 * slope2;
+        const double step = halley ? residual * slope / (slope2 - half_curvature) : residual / slope;
+        next = s - step;
+        converged = std::abs(step) <= (halley ? halley_tolerance : newton_tolerance) * next;
+        // Inside the bracket, and at most doubling, so a step from near the flat point cannot fly off.
+        accepted = next >= lower && next <= upper && next <= 2.0 * s;
+      }
+    }
+    if (!accepted) {
+      const bool bracketed = upper < infinity;
+      next = bracketed ? 0.5 * (lower + upper) : 2.0 * std::max(s, lower);  // bisect, or search upwards
+      converged = bracketed && upper - lower <= bracket_tolerance * upper;
+    }
+    s = next;
+    if (converged) break;
+  }
+  if (iterations != nullptr) *iterations = count;
+  return s;
+}
+
+}  // namespace jkr_detail
+
+// The contact radius a (m) on the stable branch for an overlap delta_n > delta_c, iterated from
+// `contact_radius_guess` (the previous step's a; 0 or anything unusable selects the first-touch
+// start). gamma = 0 gives Hertz's sqrt(R* delta_n) (0 for delta_n <= 0) without iterating.
+inline double jkr_contact_radius(double overlap, double effective_radius, double youngs, double surface_energy,
+                                 double contact_radius_guess, int* iterations = nullptr) noexcept {
+  const double q = jkr_adhesion_coefficient(youngs, surface_energy) * effective_radius;
+  if (!(q > 0.0)) {
+    if (iterations != nullptr) *iterations = 0;
+    return overlap > 0.0 ? std::sqrt(effective_radius * overlap) : 0.0;
+  }
+  const double s = jkr_detail::stable_root(effective_radius * overlap, q, std::sqrt(contact_radius_guess), iterations);
+  return s * s;
+}
+
+class Jkr final : public plugin::PairwiseContactModel<Jkr> {
+ public:
+  explicit Jkr(const abi::PairSetup& setup) {
+    plugin::ParameterReader parameters(setup.parameters);
+    const double restitution = parameters.number("restitution", 1e-6, 1.0);
+    friction_ = parameters.number("friction", 0.0, 1e6);
+    rolling_friction_ = parameters.number_or("rolling_friction", 0.0, 0.0, 1e6);
+    const double surface_energy = parameters.number("surface_energy", 0.0, std::numeric_limits<double>::max());
+    parameters.finish("restitution, friction, rolling_friction, surface_energy");
+    youngs_ = plugin::effective_youngs_modulus(setup.material_i, setup.material_j);
+    shear_ = plugin::effective_shear_modulus(setup.material_i, setup.material_j);
+    damping_factor_ = 2.0 * std::sqrt(5.0 / 6.0) * plugin::damping_ratio(restitution);
+    sqrt_2_youngs_ = std::sqrt(2.0 * youngs_);
+    sqrt_8_shear_ = std::sqrt(8.0 * shear_);
+    cohesive_ = surface_energy > 0.0;
+    adhesion_ = jkr_adhesion_coefficient(youngs_, surface_energy);
+    two_thirds_youngs_ = 2.0 / 3.0 * youngs_;
+    double_pull_off_per_radius_ = 2.0 * jkr_pull_off_force(1.0, surface_energy);
+    // delta_c scales as R*^(1/3): kappa = -delta_c(1 m).
+    critical_gap_per_cbrt_radius_ = -jkr_critical_overlap(1.0, youngs_, surface_energy);
+    critical_gap_cubed_per_radius_ = critical_gap_per_cbrt_radius_ * critical_gap_per_cbrt_radius_ * critical_gap_per_cbrt_radius_;
+  }
+  [[nodiscard]] std::size_t history_slots() const noexcept override { return 4; }
+  [[nodiscard]] double interaction_range(double effective_radius) const noexcept override {
+    return cohesive_ && effective_radius > 0.0 ? critical_gap_per_cbrt_radius_ * std::cbrt(effective_radius) : 0.0;
+  }
+
+  void contact(const plugin::ContactState& c, plugin::ContactResult out, double* history) const noexcept {
+    for (int k = 0; k < 3; ++k) out.force[k] = out.torque_i[k] = out.torque_j[k] = 0.0;
+    const double overlap = c.overlap;
+    double a = 0.0, f_elastic = 0.0;
+    if (cohesive_) {
+      // delta_n > delta_c = -kappa R*^(1/3), compared cubed (cubing is monotonic). Also false for NaN.
+      if (!(overlap * overlap * overlap > -critical_gap_cubed_per_radius_ * c.effective_radius)) {
+        for (int k = 0; k < 4; ++k) history[k] = 0.0;
+        return;
+      }
+      const double s = jkr_detail::stable_root(c.effective_radius * overlap, adhesion_ * c.effective_radius,
+                                               std::sqrt(history[3]), nullptr);
+      a = s * s;
+      f_elastic = two_thirds_youngs_ * a * (2.0 * overlap - adhesion_ * s);
+    } else {
+      // Hertz, in Hertz–Mindlin's own expressions.
+      if (overlap <= 0.0) {
+        for (int k = 0; k < 4; ++k) history[k] = 0.0;
+        return;
+      }
+      a = std::sqrt(c.effective_radius * overlap);
+      f_elastic = 4.0 / 3.0 * youngs_ * a * overlap;
+    }
+    history[3] = a;
+
+    const double* n = c.normal;
+    const double* v = c.relative_velocity;
+    const double v_n = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+    // sqrt(S m*) for S_n = 2 E* a and S_t = 8 G* a share sqrt(a m*) (Hertz–Mindlin's expressions).
+    const double radius_mass = std::sqrt(a * c.effective_mass);
+    // beta <= 0, so damping_factor_ <= 0: the damping force opposes v_n.
+    const double f_normal = f_elastic + damping_factor_ * sqrt_2_youngs_ * radius_mass * v_n;
+    for (int k = 0; k < 3; ++k) out.force[k] = f_normal * n[k];
+
+    // Coulomb load: F_JKR, or |F_JKR + 2 F_pullout| when the contact is cohesive.
+    const double load = f_elastic < 0.0 ? f_elastic + double_pull_off_per_radius_ * c.effective_radius : f_elastic;
+    const double v_t[3] = {v[0] - v_n * n[0], v[1] - v_n * n[1], v[2] - v_n * n[2]};
+    const double s_t = 8.0 * shear_ * a;
+    plugin::TangentialSpring::apply(n, v_t, c.time_step, s_t, damping_factor_ * sqrt_8_shear_ * radius_mass,
+                                    friction_ * std::abs(load), history, out.force);
+    if (rolling_friction_ > 0.0) {
+      const double magnitude = std::abs(f_elastic);
+      plugin::constant_rolling_torque(rolling_friction_, magnitude, c.radius_i, c.angular_velocity_i, out.torque_i);
+      if (c.radius_j > 0.0)
+        plugin::constant_rolling_torque(rolling_friction_, magnitude, c.radius_j, c.angular_velocity_j, out.torque_j);
+    }
+  }
+
+ private:
+  double youngs_{};                         // E* (Pa)
+  double shear_{};                          // G* (Pa)
+  double damping_factor_{};                 // 2 sqrt(5/6) beta (<= 0)
+  double sqrt_2_youngs_{};                  // sqrt(2 E*) (Pa^(1/2))
+  double sqrt_8_shear_{};                   // sqrt(8 G*) (Pa^(1/2))
+  double friction_{};                       // mu_s
+  double rolling_friction_{};               // mu_r
+  bool cohesive_{};                         // gamma > 0
+  double adhesion_{};                       // c = sqrt(4 pi gamma / E*) (m^(1/2))
+  double two_thirds_youngs_{};              // 2/3 E* (Pa)
+  double double_pull_off_per_radius_{};     // 2 F_pullout / R* = -3 pi gamma (N/m)
+  double critical_gap_per_cbrt_radius_{};   // kappa = -delta_c / R*^(1/3) (m^(2/3))
+  double critical_gap_cubed_per_radius_{};  // kappa^3 (m^2)
+};
+
+}  // namespace tilth::plugins
