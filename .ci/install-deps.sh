@@ -9,6 +9,7 @@ packages=(
   libnlopt-cxx-dev   # optimisation to a target (calibration example)
   gnuplot-nox        # figures of the calibration example
   libsqlite3-dev     # transactional campaign store
+  libstb-dev         # PNG/JPEG reading and writing for the pile measurement (photos, silhouettes)
 )
 missing=()
 for p in "${packages[@]}"; do

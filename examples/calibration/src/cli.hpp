@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Command-line plumbing shared by the tilth-calibrate verbs: option parsing, usage errors
+// (exit status 2) and the small value parsers the options need.
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "tilth_calibrate/model.hpp"
+
+namespace tilth::calibration::cli {
+
+// Wrong use of the command line; main prints it with the verb's usage and exits 2.
+class UsageError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+struct OptionSpec {
+  std::string name;  // without the leading "--"
+  bool takes_value = true;
+  std::string help;
+};
+
+// "--name value", "--name=value" and "--flag"; every option at most once.
+class Arguments {
+public:
+  Arguments(std::string_view verb, std::span<const std::string> args, std::vector<OptionSpec> spec);
+
+  bool help_requested() const { return help_; }
+  bool has(std::string_view name) const;
+  std::optional<std::string> value(std::string_view name) const;
+  std::string required(std::string_view name) const;
+  bool flag(std::string_view name) const { return has(name); }
+  const std::vector<std::string>& positional() const { return positional_; }
+  std::string option_help() const;
+
+  int integer(std::string_view name, int fallback, int min, int max) const;
+  double number(std::string_view name, double fallback) const;
+  std::optional<double> optional_number(std::string_view name) const;
+  std::uint64_t seed(std::string_view name, std::uint64_t fallback) const;
+
+private:
+  std::string verb_;
+  std::vector<OptionSpec> spec_;
+  std::map<std::string, std::string, std::less<>> values_;
+  std::vector<std::string> positional_;
+  bool help_ = false;
+};
+
+std::vector<std::string> split_list(std::string_view text);
+std::vector<double> parse_number_list(std::string_view option, std::string_view text);
+// "G=0.4,C=0.04" -> coded point for the model: listed factors converted from actual
+// values, the others at the centre (coded 0). Throws UsageError for unknown names.
+std::vector<double> parse_assignments_coded(std::string_view option, std::string_view text,
+                                            const PolynomialModel& model);
+
+}  // namespace tilth::calibration::cli

@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: MIT
+// tilth-calibrate relative-error --data RUNS.csv --response COLUMN --measured VALUE [--csv OUT.csv]
+// Eq. 1 of the seed paper, signed: (simulated - measured) / measured * 100.
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "cli.hpp"
+#include "tilth_calibrate/anova.hpp"
+#include "tilth_calibrate/csv.hpp"
+#include "verbs.hpp"
+
+namespace tilth::calibration::verbs {
+
+int relative_error(Arguments raw) {
+  using cli::UsageError;
+  const cli::Arguments args("relative-error", raw,
+                            {{"data", true, "CSV of runs (required)"},
+                             {"response", true, "column of simulated values (required)"},
+                             {"measured", true, "the measured (physical) value (required)"},
+                             {"csv", true, "write the runs with a relative_error_pct column"}});
+  if (args.help_requested()) {
+    fmt::print("usage: tilth-calibrate relative-error --data RUNS.csv --response COLUMN --measured VALUE [--csv OUT.csv]\n{}",
+               args.option_help());
+    return 0;
+  }
+  if (!args.positional().empty())
+    throw UsageError(fmt::format("relative-error: unexpected argument '{}'", args.positional()[0]));
+  const std::string data = args.required("data");
+  const std::string response = args.required("response");
+  if (!args.has("measured")) throw UsageError("relative-error: option --measured is required");
+  const double measured = *args.optional_number("measured");
+
+  const CsvTable table = read_csv(data);
+  const std::vector<double> values = table.numeric_column(response);
+  const auto run_col = table.find_column("run");
+  std::size_t best = 0;
+  std::vector<double> errors;
+  const std::size_t width = std::max<std::size_t>(16, response.size() + 2);
+  fmt::print("{:>6}{:>{}}{:>22}\n", "run", response, width, "relative error (%)");
+  for (std::size_t r = 0; r < values.size(); ++r) {
+    errors.push_back(relative_error_percent(values[r], measured));
+    if (std::abs(errors[r]) < std::abs(errors[best])) best = r;
+    fmt::print("{:>6}{:>{}}{:>22.2f}\n", run_col ? table.rows[r][*run_col] : std::to_string(r + 1),
+               format_number(values[r]), width, errors[r]);
+  }
+  if (!values.empty())
+    fmt::print("closest to the measured {}: run {} ({:+.2f} %); its neighbours on the path bracket the optimum\n", measured,
+               run_col ? table.rows[best][*run_col] : std::to_string(best + 1), errors[best]);
+  if (const auto out = args.value("csv")) {
+    std::vector<std::string> header = table.header;
+    std::vector<std::vector<std::string>> rows = table.rows;
+    const auto existing = table.find_column("relative_error_pct");  // rewrite it rather than add a twin
+    if (!existing) header.push_back("relative_error_pct");
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      if (existing) rows[r][*existing] = format_number(errors[r]);
+      else rows[r].push_back(format_number(errors[r]));
+    }
+    write_csv(*out, header, rows);
+    fmt::print("wrote {}\n", *out);
+  }
+  return 0;
+}
+
+}  // namespace tilth::calibration::verbs

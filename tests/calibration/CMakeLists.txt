@@ -1,0 +1,24 @@
+# SPDX-License-Identifier: MIT
+# Tests of the calibration statistics toolkit and the tilth-calibrate program.
+if(NOT TARGET tilth_calibration_stats OR NOT TARGET tilth-calibrate)
+  message(STATUS "calibration tests skipped: the calibration example is not built (TILTH_BUILD_EXAMPLES)")
+  return()
+endif()
+
+get_target_property(TILTH_PAPER_DATA_DIR tilth_calibration_stats TILTH_PAPER_DATA_DIR)
+
+file(GLOB TILTH_CALIBRATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(tilth_calibration_tests ${TILTH_CALIBRATION_TEST_SOURCES})
+target_link_libraries(tilth_calibration_tests PRIVATE Tilth::calibration_stats doctest::doctest Eigen3::Eigen fmt::fmt
+  Boost::headers yaml-cpp)
+target_compile_definitions(tilth_calibration_tests PRIVATE
+  TILTH_PAPER_DATA_DIR="${TILTH_PAPER_DATA_DIR}"
+  TILTH_CALIBRATE_EXE="$<TARGET_FILE:tilth-calibrate>")
+add_dependencies(tilth_calibration_tests tilth-calibrate)
+tilth_set_warnings(tilth_calibration_tests)
+
+# One ctest entry per doctest suite.
+foreach(suite designs models json_csv anova paper_pb paper_bbd steepest optimize plots cli)
+  add_test(NAME calibration.${suite} COMMAND tilth_calibration_tests --test-suite=${suite} --no-version)
+  set_tests_properties(calibration.${suite} PROPERTIES LABELS calibration TIMEOUT 120)
+endforeach()

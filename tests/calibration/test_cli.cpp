@@ -1,0 +1,244 @@
+// SPDX-License-Identifier: MIT
+// Smoke tests of the tilth-calibrate program on the paper's data: the command-line contract
+// (verbs, options, CSV and JSON outputs, exit statuses 0 / 1 / 2, error messages).
+
+#include <doctest/doctest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include "test_support.hpp"
+#include "tilth_calibrate/csv.hpp"
+#include "tilth_calibrate/design.hpp"
+#include "tilth_calibrate/json.hpp"
+
+using namespace tilth::calibration;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Runs tilth-calibrate with the arguments, capturing output. `env` is prepended (VAR=value).
+Run run(const fs::path& dir, const std::vector<std::string>& args, const std::string& env = "") {
+  static int counter = 0;
+  const fs::path out = dir / fmt::format("stdout{}.txt", counter), err = dir / fmt::format("stderr{}.txt", counter);
+  ++counter;
+  std::string command = env.empty() ? "" : env + " ";
+  command += quote(TILTH_CALIBRATE_EXE);
+  for (const auto& a : args) {
+    command += ' ';
+    command += quote(a);
+  }
+  command += " >";
+  command += quote(out.string());
+  command += " 2>";
+  command += quote(err.string());
+  const int raw = std::system(command.c_str());
+  Run r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = read_text_file(out);
+  r.err = read_text_file(err);
+  return r;
+}
+
+std::string data(const char* file) { return calibration_test::paper_data(file).string(); }
+
+const std::string quartic = "terms:G,C,E,A,GC,GE,GA,CE,CA,EA,G2,C2,E2,A2,G2C,G2E,G2A,GC2,GE2,C2E,C2A,CE2,G2C2,G2E2";
+
+}  // namespace
+
+TEST_SUITE("cli") {
+  TEST_CASE("design: columns run, x1..xN; centre rows of zeros; same seed, same design") {
+    const fs::path dir = calibration_test::scratch_directory("cli-design");
+    const std::string pb = (dir / "pb.csv").string();
+    Run r = run(dir, {"design", "pb", "--factors", "7", "--center", "1", "--csv", pb});
+    REQUIRE(r.status == 0);
+    CsvTable t = read_csv(pb);
+    CHECK(t.header == std::vector<std::string>{"run", "x1", "x2", "x3", "x4", "x5", "x6", "x7"});
+    CHECK(t.rows.size() == 13);
+    Eigen::MatrixXd x = calibration_test::columns(t, {"x1", "x2", "x3", "x4", "x5", "x6", "x7"});
+    CHECK(columns_orthogonal(x.topRows(12)));
+    CHECK(columns_balanced(x.topRows(12)));
+    CHECK(x.row(12).cwiseAbs().maxCoeff() == 0.0);
+    CHECK(t.numeric_column("run") == std::vector<double>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13});
+
+    const std::string bbd = (dir / "bbd.csv").string();
+    REQUIRE(run(dir, {"design", "bbd", "--factors", "4", "--center", "5", "--csv", bbd}).status == 0);
+    CHECK(read_csv(bbd).rows.size() == 29);
+
+    const std::string a = (dir / "a.csv").string(), b = (dir / "b.csv").string(), c = (dir / "c.csv").string();
+    REQUIRE(run(dir, {"design", "lhs", "--factors", "3", "--runs", "10", "--seed", "7", "--csv", a}).status == 0);
+    REQUIRE(run(dir, {"design", "lhs", "--factors", "3", "--runs", "10", "--seed", "7", "--csv", b}).status == 0);
+    REQUIRE(run(dir, {"design", "lhs", "--factors", "3", "--runs", "10", "--seed", "8", "--csv", c}).status == 0);
+    CHECK(read_text_file(a) == read_text_file(b));
+    CHECK(read_text_file(a) != read_text_file(c));
+    const Eigen::MatrixXd lhs = calibration_test::columns(read_csv(a), {"x1", "x2", "x3"});
+    CHECK(lhs.maxCoeff() <= 1.0);
+    CHECK(lhs.minCoeff() >= -1.0);
+
+    REQUIRE(run(dir, {"design", "ccd", "--factors", "3", "--alpha", "face", "--center", "2", "--csv", c}).status == 0);
+    CHECK(read_csv(c).rows.size() == 8 + 6 + 2);
+    r = run(dir, {"design", "factorial", "--factors", "7", "--runs", "16", "--randomize", "--seed", "3", "--names",
+                  "a,b,c,d,e,f,g", "--low", "0,0,0,0,0,0,0", "--high", "1,2,3,4,5,6,7", "--csv", c});
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find("resolution 4") != std::string::npos);
+    t = read_csv(c);
+    CHECK(t.rows.size() == 16);
+    CHECK(t.find_column("std_order"));
+    CHECK(t.find_column("g"));
+    for (double v : t.numeric_column("g")) CHECK((v == 0.0 || v == 7.0));
+    // Without --csv the design goes to standard output.
+    r = run(dir, {"design", "pb", "--factors", "3", "--dummies"});
+    REQUIRE(r.status == 0);
+    CHECK(r.out.rfind("run,x1,x2,x3,d1,", 0) == 0);
+    fs::remove_all(dir);
+  }
+
+  TEST_CASE("anova, steepest, optimize and relative-error on the paper's data") {
+    const fs::path dir = calibration_test::scratch_directory("cli-paper");
+    const std::string pb_json = (dir / "pb.json").string();
+    Run r = run(dir, {"anova", "--data", data("table5_plackett_burman.csv"), "--factors", "A,B,C,D,E,F,G", "--response",
+                      "Y_deg", "--model", "linear", "--low", "0.2,0.3,0.02,0.2,0.3,0.1,0.2", "--high",
+                      "0.8,0.9,0.08,0.8,0.9,0.3,0.8", "--json", pb_json});
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find("ANOVA for Y_deg") != std::string::npos);
+    json::Value pb = json::read_file(pb_json);
+    const auto& terms = pb.at("terms").items();
+    REQUIRE(terms.size() == 8);
+    CHECK(terms[0].at("name").as_string() == "Intercept");
+    CHECK(terms[0].at("ss").is_null());
+    for (const char* key : {"name", "coef_coded", "coef_actual", "ss", "df", "ms", "f", "p"}) CHECK(terms[1].find(key));
+    CHECK(calibration_test::matches_printed(terms[7].at("ss").as_number(), "325.52"));  // G
+    CHECK(calibration_test::matches_printed(pb.at("residual").at("ss").as_number(), "15.13"));
+    CHECK(pb.at("lack_of_fit").is_null());
+    CHECK(pb.at("pure_error").is_null());
+    CHECK_FALSE(pb.at("saturated").as_bool());
+    for (const char* key : {"model", "residual", "r2", "adj_r2", "pred_r2", "adeq_precision", "factors"}) CHECK(pb.find(key));
+
+    // --levels gives the same analysis as --low/--high.
+    const std::string pb2 = (dir / "pb2.json").string();
+    REQUIRE(run(dir, {"anova", "--data", data("table5_plackett_burman.csv"), "--factors", "G,C,E,A,B,D,F", "--response",
+                      "Y_deg", "--levels", data("table4_factor_levels.csv"), "--json", pb2, "--quiet"})
+                .status == 0);
+    CHECK(json::read_file(pb2).at("model") == pb.at("model"));
+
+    const std::string path_json = (dir / "path.json").string();
+    r = run(dir, {"steepest", "--model", pb_json, "--step", "0.5", "--rule", "sign", "--factors", "G,C,E,A", "--from",
+                  "G=0.2,C=0.02,E=0.3,A=0.8", "--json", path_json});
+    REQUIRE(r.status == 0);
+    const json::Value path = json::read_file(path_json);
+    const auto& points = path.at("points").items();
+    REQUIRE(points.size() == 5);
+    CHECK(points[1].at("actual").at("G").as_number() == doctest::Approx(0.35));
+    CHECK(points[4].at("actual").at("A").as_number() == doctest::Approx(0.2));
+    CHECK(points[2].at("actual").at("B").as_number() == doctest::Approx(0.6));
+
+    const std::string bbd_json = (dir / "bbd.json").string();
+    r = run(dir, {"anova", "--data", data("table8_box_behnken.csv"), "--factors", "G,C,E,A", "--response", "Y_deg",
+                  "--model", quartic, "--json", bbd_json});
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find("SATURATED") != std::string::npos);
+    const json::Value bbd = json::read_file(bbd_json);
+    CHECK(bbd.at("saturated").as_bool());
+    CHECK(bbd.at("pred_r2").is_null());
+    CHECK(bbd.at("lack_of_fit").at("df").as_number() == 0);
+    CHECK(bbd.at("lack_of_fit").at("f").is_null());
+    CHECK(bbd.at("pure_error").at("df").as_number() == 4);
+    CHECK(calibration_test::matches_printed(bbd.at("adeq_precision").as_number(), "641.18"));
+
+    const std::string opt_json = (dir / "opt.json").string();
+    r = run(dir, {"optimize", "--model", bbd_json, "--target", "36.03", "--reference", "G=0.400,C=0.040,E=0.404,A=0.522",
+                  "--samples", "6", "--json", opt_json});
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find("not on the target surface") != std::string::npos);
+    const json::Value opt = json::read_file(opt_json);
+    CHECK(opt.at("reference").at("predicted").as_number() == doctest::Approx(35.93).epsilon(0.0002));
+    CHECK_FALSE(opt.at("reference").at("on_target").as_bool());
+    CHECK(opt.at("choice").at("predicted").as_number() == doctest::Approx(36.03).epsilon(1e-8));
+    CHECK(opt.at("samples").items().size() == 6);
+    CHECK(opt.at("rule").as_string().find("nearest") != std::string::npos);
+    CHECK(opt.at("solution_set_dimension").as_number() == 3);
+
+    const std::string t7 = (dir / "t7.csv").string();
+    r = run(dir, {"relative-error", "--data", data("table7_steepest_ascent.csv"), "--response", "repose_angle_deg",
+                  "--measured", "36.03", "--csv", t7});
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find("-21.90") != std::string::npos);
+    CHECK(r.out.find("run 2") != std::string::npos);
+    CHECK(read_csv(t7).numeric_column("relative_error_pct")[0] == doctest::Approx(-21.898).epsilon(1e-4));
+
+    // --reduce on the full quadratic runs and records what it removed.
+    const std::string reduced = (dir / "reduced.json").string();
+    REQUIRE(run(dir, {"anova", "--data", data("table8_box_behnken.csv"), "--factors", "G,C,E,A", "--response", "Y_deg",
+                      "--model", "quadratic", "--reduce", "--json", reduced, "--quiet"})
+                .status == 0);
+    CHECK(json::read_file(reduced).at("reduction").at("removed").is_array());
+    fs::remove_all(dir);
+  }
+
+  TEST_CASE("plots: images with gnuplot, CSV and scripts and a note without it") {
+    const fs::path dir = calibration_test::scratch_directory("cli-plots");
+    const std::string plots = (dir / "plots").string();
+    Run r = run(dir, {"anova", "--data", data("table8_box_behnken.csv"), "--factors", "G,C,E,A", "--response", "Y_deg",
+                      "--model", quartic, "--plots", plots, "--quiet"},
+                "TILTH_GNUPLOT=/nonexistent/gnuplot");
+    REQUIRE(r.status == 0);
+    CHECK(r.err.find("not found") != std::string::npos);
+    CHECK(fs::exists(fs::path(plots) / "surface_G_C.gp"));
+    CHECK(fs::exists(fs::path(plots) / "surface_G_C.csv"));
+    CHECK_FALSE(fs::exists(fs::path(plots) / "surface_G_C.svg"));
+    fs::remove_all(dir);
+  }
+
+  TEST_CASE("usage errors exit 2 and say what is valid; bad data exit 1 and say where") {
+    const fs::path dir = calibration_test::scratch_directory("cli-errors");
+    Run r = run(dir, {"frobnicate"});
+    CHECK(r.status == 2);
+    CHECK(r.err.find("valid verbs: design, anova, steepest, optimize") != std::string::npos);
+    r = run(dir, {});
+    CHECK(r.status == 2);
+    r = run(dir, {"design", "pb", "--factors", "7", "--colour", "red"});
+    CHECK(r.status == 2);
+    CHECK(r.err.find("unknown option '--colour'") != std::string::npos);
+    CHECK(r.err.find("--factors") != std::string::npos);
+    r = run(dir, {"design", "tetrahedral", "--factors", "3"});
+    CHECK(r.status == 2);
+    CHECK(r.err.find("valid kinds: pb, bbd, ccd, lhs, factorial") != std::string::npos);
+    r = run(dir, {"design", "pb"});
+    CHECK(r.status == 2);
+    r = run(dir, {"anova", "--data", data("table5_plackett_burman.csv"), "--factors", "A,B", "--response", "Y_deg",
+                  "--coding", "sideways"});
+    CHECK(r.status == 2);
+    r = run(dir, {"design", "bbd", "--factors", "9"});
+    CHECK(r.status == 1);  // valid syntax, impossible design
+
+    const std::string bad = (dir / "bad.csv").string();
+    write_text_file(bad, "G,C,Y\n0.2,0.02,30\n0.5,oops,40\n0.35,0.05,35\n");
+    r = run(dir, {"anova", "--data", bad, "--factors", "G,C", "--response", "Y"});
+    CHECK(r.status == 1);
+    CHECK(r.err.find(bad + ":3: column 'C': 'oops' is not a number") != std::string::npos);
+    r = run(dir, {"anova", "--data", bad, "--factors", "G,Q", "--response", "Y"});
+    CHECK(r.status == 1);
+    CHECK(r.err.find("no column 'Q' (the columns are: G, C, Y)") != std::string::npos);
+    r = run(dir, {"anova", "--data", data("table8_box_behnken.csv"), "--factors", "G,C,E,A", "--response", "Y_deg",
+                  "--model", "cubic"});
+    CHECK(r.status == 1);
+    CHECK(r.err.find("aliased") != std::string::npos);
+    r = run(dir, {"optimize", "--model", bad, "--target", "1"});
+    CHECK(r.status == 1);
+    CHECK(r.err.find(bad + ": line 1") != std::string::npos);  // not JSON
+    fs::remove_all(dir);
+  }
+}

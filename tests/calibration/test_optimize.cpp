@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: MIT
+// Optimisation to a target on models whose solution sets are known in closed form.
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "test_support.hpp"
+#include "tilth_calibrate/errors.hpp"
+#include "tilth_calibrate/optimize.hpp"
+
+using namespace tilth::calibration;
+
+namespace {
+PolynomialModel model_of(std::string_view spec, std::vector<double> coef, int k) {
+  PolynomialModel m;
+  std::vector<std::string> names;
+  for (int f = 0; f < k; ++f) {
+    names.push_back(std::string(1, static_cast<char>('A' + f)));
+    m.factors.push_back(FactorRange{names.back(), 0.0, 10.0});
+  }
+  m.terms = model_terms(spec, names);
+  m.coef_coded = std::move(coef);
+  m.response_min = -5;
+  m.response_max = 5;
+  return m;
+}
+}  // namespace
+
+TEST_SUITE("optimize") {
+  TEST_CASE("a plane: the nearest point of x1 + x2 = 0.5 to the centre is (0.25, 0.25)") {
+    const PolynomialModel m = model_of("linear", {0.0, 1.0, 1.0}, 2);
+    OptimizeOptions o;
+    o.target = 0.5;
+    o.samples = 8;
+    const OptimizeResult r = optimize_to_target(m, o);
+    CHECK(r.attainable);
+    CHECK(r.box_min == doctest::Approx(-2.0));
+    CHECK(r.box_max == doctest::Approx(2.0));
+    CHECK(r.choice.coded[0] == doctest::Approx(0.25).epsilon(1e-6));
+    CHECK(r.choice.coded[1] == doctest::Approx(0.25).epsilon(1e-6));
+    CHECK(r.choice.actual[0] == doctest::Approx(6.25).epsilon(1e-6));
+    CHECK(r.choice.distance_to_reference == doctest::Approx(0.25 * std::sqrt(2.0)).epsilon(1e-6));
+    CHECK(r.samples.size() == 8);
+    for (const auto& p : r.samples) CHECK(p.coded[0] + p.coded[1] == doctest::Approx(0.5).epsilon(1e-7));
+  }
+
+  TEST_CASE("a sphere: the nearest surface point lies on the ray to the reference") {
+    const PolynomialModel m = model_of("terms:A2,B2,C2", {0.0, 1.0, 1.0, 1.0}, 3);
+    OptimizeOptions o;
+    o.target = 0.25;  // radius 0.5
+    o.reference_coded = {0.8, 0.0, 0.0};
+    const OptimizeResult r = optimize_to_target(m, o);
+    CHECK(r.choice.coded[0] == doctest::Approx(0.5).epsilon(1e-6));
+    CHECK(std::abs(r.choice.coded[1]) < 1e-5);
+    CHECK(std::abs(r.choice.coded[2]) < 1e-5);
+    CHECK(r.reference.predicted == doctest::Approx(0.64));
+    for (const auto& p : r.samples) {
+      const double radius = std::sqrt(p.coded[0] * p.coded[0] + p.coded[1] * p.coded[1] + p.coded[2] * p.coded[2]);
+      CHECK(radius == doctest::Approx(0.5).epsilon(1e-6));
+    }
+    // A reference already on the surface is its own nearest point.
+    o.reference_coded = {0.0, 0.3, 0.4};
+    const OptimizeResult on = optimize_to_target(m, o);
+    CHECK(on.choice.distance_to_reference < 1e-6);
+  }
+
+  TEST_CASE("an unreachable target is reported, with the closest point of the box") {
+    const PolynomialModel m = model_of("linear", {1.0, 2.0, -1.0}, 2);
+    OptimizeOptions o;
+    o.target = 10.0;
+    const OptimizeResult r = optimize_to_target(m, o);
+    CHECK_FALSE(r.attainable);
+    CHECK(r.box_max == doctest::Approx(4.0));
+    CHECK(r.choice.coded[0] == doctest::Approx(1.0));
+    CHECK(r.choice.coded[1] == doctest::Approx(-1.0));
+    CHECK(r.samples.empty());
+    CHECK(r.rule.find("outside") != std::string::npos);
+  }
+
+  TEST_CASE("Design-Expert's target desirability") {
+    TargetDesirability d{36.0, 30.0, 40.0, 1.0, 1.0};
+    CHECK(d(36.0) == 1.0);
+    CHECK(d(33.0) == doctest::Approx(0.5));
+    CHECK(d(38.0) == doctest::Approx(0.5));
+    CHECK(d(29.0) == 0.0);
+    CHECK(d(41.0) == 0.0);
+    d.weight_below = 2.0;
+    CHECK(d(33.0) == doctest::Approx(0.25));
+    const PolynomialModel m = model_of("linear", {0.0, 1.0}, 1);
+    OptimizeOptions o;
+    o.target = 0.5;
+    o.lower = 1.0;
+    o.upper = 2.0;
+    CHECK_THROWS_AS(optimize_to_target(m, o), InputError);
+  }
+}
