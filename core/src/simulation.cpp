@@ -30,6 +30,10 @@ struct PairInteraction {
 
 // Copies a contact's few history doubles; a plain loop, as memmove calls cost more than the copy.
 inline void copy_history(const double* from, std::size_t stride, double* to) {
+  if (stride == 3) {  // the Hertzian models' tangential displacement: let the compiler unroll it
+    to[0] = from[0], to[1] = from[1], to[2] = from[2];
+    return;
+  }
   for (std::size_t k = 0; k < stride; ++k) to[k] = from[k];
 }
 
@@ -172,6 +176,21 @@ struct Simulation::Impl {
   std::vector<std::size_t> active_by_thread;
   std::size_t active_pairs = 0;
   bool forces_valid = false;
+  double range_radius = 0.0;  // m, the largest sphere radius the ranges were computed for
+
+  // Asks every model how far it reaches for spheres up to `largest_radius` (R* <= R of the
+  // larger sphere, and R* = R against a wall).
+  void update_ranges(double largest_radius) {
+    max_range = 0.0;
+    for (auto& entry : pair_table) {
+      if (!entry) continue;
+      entry->range = entry->model->interaction_range(largest_radius);
+      if (!(entry->range >= 0.0) || !std::isfinite(entry->range))
+        throw Error(fmt::format("contact model '{}' declares an invalid interaction range", entry->model_name));
+      max_range = std::max(max_range, entry->range);
+    }
+    range_radius = largest_radius;
+  }
 };
 
 Simulation::Simulation(std::shared_ptr<PluginHost> host) : impl_(std::make_unique<Impl>()), host_(std::move(host)) {
@@ -299,15 +318,9 @@ void Simulation::initialise() {
 
   double dt_limit = std::numeric_limits<double>::infinity();
   impl.history_stride = 1;
-  impl.max_range = 0.0;
-  for (auto& entry : impl.pair_table) {
-    if (!entry) continue;
-    entry->range = entry->model->interaction_range(max_radius);  // R* <= R of the larger sphere
-    if (!(entry->range >= 0.0) || !std::isfinite(entry->range))
-      throw Error(fmt::format("contact model '{}' declares an invalid interaction range", entry->model_name));
-    impl.max_range = std::max(impl.max_range, entry->range);
-    impl.history_stride = std::max(impl.history_stride, entry->history_slots);
-  }
+  impl.update_ranges(max_radius);
+  for (auto& entry : impl.pair_table)
+    if (entry) impl.history_stride = std::max(impl.history_stride, entry->history_slots);
   for (std::size_t a = 0; a < n; ++a) {
     if (!particle_material[a]) continue;
     const double mass = materials_[a].density * 4.0 / 3.0 * std::numbers::pi * min_radius * min_radius * min_radius;
@@ -390,6 +403,9 @@ void Simulation::step() {
       }
       if (any) p.remove_if(remove);
     }
+    // A sphere larger than any seen so far (added by code) may reach further.
+    const double largest = p.radius.empty() ? 0.0 : *std::max_element(p.radius.begin(), p.radius.end());
+    if (largest > impl.range_radius) impl.update_ranges(largest);
     impl.neighbours.build(p.position, p.radius, impl.max_range + impl.skin);
     const auto& list = impl.neighbours;
     const std::size_t pairs = list.pair_count(), n = p.size();
@@ -507,7 +523,7 @@ void Simulation::step() {
         }
         impl.pair_active[s] = 1;
         const double distance = std::sqrt(distance_sq);
-        const Vec3 normal = distance > 0.0 ? Vec3(offset / distance) : Vec3::UnitZ();
+        const Vec3 normal = distance > 0.0 ? Vec3(offset * (1.0 / distance)) : Vec3::UnitZ();
         const double overlap = p.radius[i] + p.radius[j] - distance;
         const double arm_i = p.radius[i] - 0.5 * overlap, arm_j = p.radius[j] - 0.5 * overlap;
         const Vec3 relative = p.velocity[i] - p.velocity[j] - (arm_i * p.angular_velocity[i] + arm_j * p.angular_velocity[j]).cross(normal);

@@ -135,13 +135,14 @@ class Reader {
     return *parsed;
   }
   std::uint64_t whole(const YAML::Node& node, const std::string& key) const {
-    const double x = number(node, key);
-    if (!(x >= 0.0) || x != std::floor(x) || x > 1.8e19) fail(node, key, fmt::format("expected a whole number >= 0, got '{}'", node.Scalar()));
-    // Read the digits themselves: a seed above 2^53 does not survive a double.
-    std::uint64_t value = 0;
+    if (!node.IsScalar() || node.Tag() == "!") fail(node, key, "expected a whole number");
+    // The digits themselves first: a seed above 2^53 does not survive a double.
     const std::string& s = node.Scalar();
+    std::uint64_t value = 0;
     const auto [stop, error] = std::from_chars(s.data(), s.data() + s.size(), value);
-    if (error == std::errc() && stop == s.data() + s.size()) return value;
+    if (!s.empty() && error == std::errc() && stop == s.data() + s.size()) return value;
+    const double x = number(node, key);  // "1e3" is a whole number too
+    if (!(x >= 0.0) || x != std::floor(x) || !(x < 1.8e19)) fail(node, key, fmt::format("expected a whole number >= 0, got '{}'", s));
     return static_cast<std::uint64_t>(x);
   }
   // A plain scalar that reads as a number is a number; anything else (or quoted) a text.

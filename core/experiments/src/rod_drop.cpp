@@ -235,6 +235,18 @@ ExperimentResult run_rod(const ResolvedParameters& p, std::uint64_t seed, const 
   }
   if (poured_top < depth - 2.0 * r_max)
     result.notes.push_back(fmt::format("the poured bed reached only {:.4g} m, below bed_depth = {:.4g} m", poured_top + r_max, depth));
+  // --- the rod, parked out of reach while the bed settles ---
+  // It joins the world before the first step: a body added to a running simulation is not
+  // among the bodies whose contact candidates the engine tracks (see the report).
+  const double rod_radius = 0.5 * p.number("rod_diameter"), rod_length = p.number("rod_length");
+  const double mass = p.number("rod_density") * pi * rod_radius * rod_radius * rod_length;
+  const bool free = p.text("rod_motion") == "free";
+  GeometryBody rod;
+  rod.name = "rod";
+  rod.material = bed.soil.steel;
+  rod.shape = free ? make_mesh(rod_mesh(rod_radius, rod_length, 24)) : make_cylinder(rod_radius, rod_length, true, true);
+  rod.position = Vec3(0.0, 0.0, 100.0 * (cup_height + rod_length));
+  const GeometryId rod_id = sim.add_geometry(rod);
   const double max_drop = p.number("max_drop_time");
   attach_observers(sim, options, "drop", std::nullopt, result);
   if (!settle(sim, rest_speed, 0.01, settle_limit))
@@ -255,11 +267,8 @@ ExperimentResult run_rod(const ResolvedParameters& p, std::uint64_t seed, const 
     result.notes.push_back("the bed is too small for a packing fraction away from its walls");
   }
 
-  // --- the rod ---
-  const double rod_radius = 0.5 * p.number("rod_diameter"), rod_length = p.number("rod_length");
-  const double mass = p.number("rod_density") * pi * rod_radius * rod_radius * rod_length;
+  // --- the drop ---
   const double g = p.number("gravity"), drop_height = p.number("drop_height");
-  const bool free = p.text("rod_motion") == "free";
   double tip_start = surface_height + drop_height, speed_start = 0.0;
   if (p.text("release") == "near_surface") {
     double highest = surface_height;  // the highest sphere the rod's end can meet
@@ -272,25 +281,22 @@ ExperimentResult run_rod(const ResolvedParameters& p, std::uint64_t seed, const 
       speed_start = std::sqrt(2.0 * g * (drop_height - clearance));
     }
   }
-  GeometryBody rod;
-  rod.name = "rod";
-  rod.material = bed.soil.steel;
-  RigidBodyDynamics dynamics;
-  dynamics.mass = mass;
-  if (free) {
-    rod.shape = make_mesh(rod_mesh(rod_radius, rod_length, 24));
-    rod.position = Vec3(0.0, 0.0, tip_start + 0.5 * rod_length);  // the centre of mass
-    const double across = mass * (3.0 * rod_radius * rod_radius + rod_length * rod_length) / 12.0;
-    dynamics.principal_inertia = Vec3(across, across, 0.5 * mass * rod_radius * rod_radius);
-    dynamics.free_translation = {true, true, true};
-    dynamics.free_rotation = true;
-  } else {
-    rod.shape = make_cylinder(rod_radius, rod_length, true, true);
-    rod.position = Vec3(0.0, 0.0, tip_start);  // the tip
+  {
+    GeometryBody& body = sim.geometry()[rod_id];
+    RigidBodyDynamics dynamics;
+    dynamics.mass = mass;
+    if (free) {
+      body.position = Vec3(0.0, 0.0, tip_start + 0.5 * rod_length);  // the centre of mass
+      const double across = mass * (3.0 * rod_radius * rod_radius + rod_length * rod_length) / 12.0;
+      dynamics.principal_inertia = Vec3(across, across, 0.5 * mass * rod_radius * rod_radius);
+      dynamics.free_translation = {true, true, true};
+      dynamics.free_rotation = true;
+    } else {
+      body.position = Vec3(0.0, 0.0, tip_start);  // the tip
+    }
+    body.velocity = Vec3(0.0, 0.0, -speed_start);
+    body.dynamics = dynamics;
   }
-  rod.velocity = Vec3(0.0, 0.0, -speed_start);
-  rod.dynamics = dynamics;
-  const GeometryId rod_id = sim.add_geometry(rod);
   const auto tip_of = [&](const GeometryBody& body) {
     return free ? Vec3(body.position - 0.5 * rod_length * body.direction_to_world(Vec3::UnitZ())) : body.position;
   };
