@@ -10,6 +10,7 @@ packages=(
   gnuplot-nox        # figures of the calibration example
   libsqlite3-dev     # transactional campaign store
   libstb-dev         # PNG/JPEG reading and writing for the pile measurement (photos, silhouettes)
+  libopenmpi-dev openmpi-bin   # the calibration campaign's MPI back end
 )
 missing=()
 for p in "${packages[@]}"; do

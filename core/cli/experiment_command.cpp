@@ -3,11 +3,14 @@
 // its observables.
 //   tilth experiment --list
 //   tilth experiment NAME --help
-//   tilth experiment NAME [--set key=value]... [--seed S] [--repeats N] [--frames INTERVAL] [--quiet] --out DIR
-// DIR gets observables.yaml (the observable-file format), run.yaml (wall time, stop reason,
-// notes, files), the funnel's silhouette.png and profile_fit.png, and VTK frames with --frames.
+//   tilth experiment NAME [--set key=value]... [--series key=v1,v2,...] [--seed S] [--repeats N]
+//                         [--frames INTERVAL] [--threads N] [--quiet] --out DIR
+// DIR gets observables.yaml (the observable-file format: one record per series point), run.yaml
+// (wall time, stop reason, notes, files), the funnel's silhouette.png and profile_fit.png, and VTK
+// frames with --frames; with --series each point's pictures and frames go to DIR/KEY_VALUE/.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -26,11 +29,14 @@ namespace ex = tilth::experiments;
 constexpr const char* experiment_usage = R"(usage:
   tilth experiment --list
   tilth experiment NAME --help
-  tilth experiment NAME [--set key=value]... [--seed S] [--repeats N] [--frames INTERVAL] [--quiet] --out DIR
+  tilth experiment NAME [--set key=value]... [--series key=v1,v2,...] [--seed S] [--repeats N]
+                        [--frames INTERVAL] [--threads N] [--quiet] --out DIR
     --set key=value   a parameter (see NAME --help); repeatable
+    --series key=v1,v2,...  a condition series: one record per value of the key
     --seed S          random seed (default 1); the same seed gives the same observables
     --repeats N       run seeds S .. S+N-1 and report the mean and sd over them
     --frames INTERVAL write VTK frames every INTERVAL simulated seconds under DIR/frames
+    --threads N       stepping threads (the observables do not depend on it)
     --quiet           no progress line
 )";
 
@@ -95,6 +101,8 @@ int experiment_command(const std::vector<std::string>& args) {
   ex::RunOptions options;
   options.progress = true;
   fs::path out;
+  std::string series_key;
+  std::vector<std::string> series_values;
   for (std::size_t k = 1; k < args.size(); ++k) {
     const std::string& arg = args[k];
     auto value = [&]() -> const std::string& {
@@ -112,6 +120,24 @@ int experiment_command(const std::vector<std::string>& args) {
       const std::uint64_t n = whole_number(arg, value());
       if (n < 1 || n > 10000) throw tilth::Error(fmt::format("--repeats must be 1 .. 10000, got {}", n));
       repeats = static_cast<int>(n);
+    } else if (arg == "--series") {
+      const std::string& text = value();
+      const auto equals = text.find('=');
+      if (!series_key.empty()) throw tilth::Error("--series can be given once");
+      if (equals == std::string::npos || equals == 0 || equals + 1 == text.size())
+        throw tilth::Error(fmt::format("--series expects key=v1,v2,..., got '{}'", text));
+      series_key = text.substr(0, equals);
+      std::size_t start = equals + 1;
+      while (start <= text.size()) {
+        const auto comma = std::min(text.find(',', start), text.size());
+        if (comma == start) throw tilth::Error(fmt::format("--series {}: an empty value", series_key));
+        series_values.push_back(text.substr(start, comma - start));
+        start = comma + 1;
+      }
+    } else if (arg == "--threads") {
+      const std::uint64_t n = whole_number(arg, value());
+      if (n < 1 || n > 1024) throw tilth::Error(fmt::format("--threads must be 1 .. 1024, got {}", n));
+      options.threads = static_cast<int>(n);
     } else if (arg == "--frames") options.frame_interval = positive_number(arg, value());
     else if (arg == "--out") out = value();
     else if (arg == "--quiet") options.progress = false;
@@ -124,27 +150,43 @@ int experiment_command(const std::vector<std::string>& args) {
     fmt::print(stderr, "tilth: experiment needs --out DIR\n{}", experiment_usage);
     return 2;
   }
-  // Resolve before creating anything, so a bad key costs nothing.
-  const ex::ResolvedParameters resolved = ex::resolve_parameters(definition.name, parameters);
+  // Resolve every point before running anything, so a bad key or value costs nothing.
+  if (series_values.empty()) series_values.push_back("");
+  std::vector<ex::ResolvedParameters> points;
+  for (const auto& v : series_values) {
+    ex::ParameterSet point = parameters;
+    if (!series_key.empty()) {
+      if (parameters.contains(series_key)) throw tilth::Error(fmt::format("{} is given both by --set and by --series", series_key));
+      point.assign(series_key + "=" + v);
+    }
+    points.push_back(ex::resolve_parameters(definition.name, point));
+  }
   fs::create_directories(out);
-  options.output_directory = out;
 
-  const std::vector<ex::ExperimentResult> results = ex::run_repeats(resolved, seed, repeats, options);
+  std::vector<ex::ExperimentResult> results;
   ex::ObservableFile file;
   file.source = "simulation";
-  file.description = repeats > 1 ? fmt::format("tilth experiment {}, seeds {} .. {} combined", definition.name, seed, seed + static_cast<std::uint64_t>(repeats) - 1)
-                                 : fmt::format("tilth experiment {}, seed {}", definition.name, seed);
-  file.records.push_back(ex::combine_repeats(results));
+  const std::string seeds = repeats > 1 ? fmt::format("seeds {} .. {} combined", seed, seed + static_cast<std::uint64_t>(repeats) - 1)
+                                        : fmt::format("seed {}", seed);
+  file.description = series_key.empty() ? fmt::format("tilth experiment {}, {}", definition.name, seeds)
+                                        : fmt::format("tilth experiment {}, series over {}, {}", definition.name, series_key, seeds);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    ex::RunOptions each = options;
+    each.output_directory = series_key.empty() ? out : out / fmt::format("{}_{}", series_key, series_values[k]);
+    const auto point_results = ex::run_repeats(points[k], seed, repeats, each);
+    file.records.push_back(ex::combine_repeats(point_results));
+    results.insert(results.end(), point_results.begin(), point_results.end());
+  }
   ex::write_observable_file(file, out / "observables.yaml");
 
   std::ofstream run(out / "run.yaml");
-  run << fmt::format("# tilth experiment: how the runs went (not part of the observables)\nexperiment: {}\nscene_hash: {}\nruns:\n", definition.name,
-                     ex::scene_hash(resolved));
+  run << fmt::format("# tilth experiment: how the runs went (not part of the observables)\nexperiment: {}\nthreads: {}\nruns:\n", definition.name,
+                     options.threads);
   double wall = 0.0;
   for (const auto& r : results) {
     wall += r.wall_seconds;
     const auto& rd = r.record.run;
-    run << fmt::format("  - seed: {}\n    wall_time_s: {:.6g}\n", r.record.model->seed, r.wall_seconds);
+    run << fmt::format("  - seed: {}\n    scene_hash: {}\n    wall_time_s: {:.6g}\n", r.record.model->seed, r.record.model->scene_hash, r.wall_seconds);
     if (rd)
       run << fmt::format("    stop_reason: {}\n    simulated_time_s: {:.9g}\n    steps: {}\n    time_step_s: {:.9g}\n    particles: {}\n",
                          rd->stop_reason, rd->simulated_time, rd->steps, rd->time_step, rd->particles);
@@ -156,11 +198,15 @@ int experiment_command(const std::vector<std::string>& args) {
   run.close();
   if (!run) throw tilth::Error(fmt::format("writing {} failed", (out / "run.yaml").string()));
 
-  fmt::print("{} ({}), seed {}{}: {:.1f} s wall\n", definition.name, ex::scene_hash(resolved), seed,
-             repeats > 1 ? fmt::format(" .. {}", seed + static_cast<std::uint64_t>(repeats) - 1) : "", wall);
-  print_observables(file.records.front());
+  fmt::print("{}, {}: {:.1f} s wall\n", definition.name, seeds, wall);
+  for (const auto& record : file.records) {
+    std::string conditions;
+    for (const auto& [key, v] : record.conditions) conditions += fmt::format("{}{} = {}", conditions.empty() ? "" : ", ", key, ex::format_value(v));
+    fmt::print(" {} ({})\n", conditions, record.model->scene_hash);
+    print_observables(record);
+  }
   for (const auto& r : results)
-    for (const auto& note : r.notes) fmt::print("  note (seed {}): {}\n", r.record.model->seed, note);
+    for (const auto& note : r.notes) fmt::print("  note ({}, seed {}): {}\n", r.record.model->scene_hash, r.record.model->seed, note);
   fmt::print("wrote {}\n", (out / "observables.yaml").string());
   return 0;
 }

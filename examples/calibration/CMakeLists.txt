@@ -33,3 +33,32 @@ file(GLOB TILTH_CALIBRATE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 add_executable(tilth-calibrate ${TILTH_CALIBRATE_SOURCES})
 target_link_libraries(tilth-calibrate PRIVATE Tilth::calibration_stats fmt::fmt)
 tilth_set_warnings(tilth-calibrate)
+
+# --- The DEM calibration campaign (campaign/): store, runner, stages, report, MPI ---------
+# Needs the virtual experiments (Tilth::experiments) and SQLite (Debian: libsqlite3-dev).
+# MPI (Debian: libopenmpi-dev openmpi-bin) is optional: without it the program builds and
+# runs campaigns on one machine only.
+find_package(SQLite3 REQUIRED)
+find_package(MPI COMPONENTS CXX)
+# The embedded default campaigns and the paper's measurements, compiled into the program.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/campaigns/paper_small.yaml TILTH_EMBEDDED_PAPER_SMALL)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/campaigns/paper_full.yaml TILTH_EMBEDDED_PAPER_FULL)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/campaigns/paper_measurements.yaml TILTH_EMBEDDED_PAPER_MEASUREMENTS)
+set(TILTH_EMBEDDED_PAPER_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data/paper)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  campaigns/paper_small.yaml campaigns/paper_full.yaml campaigns/paper_measurements.yaml)
+configure_file(campaign/embedded_campaigns.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_campaigns.hpp @ONLY)
+
+file(GLOB TILTH_CAMPAIGN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/campaign/*.cpp)
+target_sources(tilth-calibrate PRIVATE ${TILTH_CAMPAIGN_SOURCES})
+target_include_directories(tilth-calibrate PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/campaign ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(tilth-calibrate PRIVATE Tilth::experiments SQLite::SQLite3 yaml-cpp)
+if(MPI_CXX_FOUND)
+  target_link_libraries(tilth-calibrate PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(tilth-calibrate PRIVATE TILTH_CALIBRATION_HAVE_MPI=1)
+  set_property(TARGET tilth-calibrate PROPERTY TILTH_HAVE_MPI ON)
+  message(STATUS "tilth-calibrate: MPI back end on (${MPI_CXX_LIBRARIES})")
+else()
+  set_property(TARGET tilth-calibrate PROPERTY TILTH_HAVE_MPI OFF)
+  message(STATUS "tilth-calibrate: MPI not found, built without the MPI back end")
+endif()

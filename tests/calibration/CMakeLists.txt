@@ -13,7 +13,16 @@ target_link_libraries(tilth_calibration_tests PRIVATE Tilth::calibration_stats d
   Boost::headers yaml-cpp)
 target_compile_definitions(tilth_calibration_tests PRIVATE
   TILTH_PAPER_DATA_DIR="${TILTH_PAPER_DATA_DIR}"
-  TILTH_CALIBRATE_EXE="$<TARGET_FILE:tilth-calibrate>")
+  TILTH_CALIBRATE_EXE="$<TARGET_FILE:tilth-calibrate>"
+  TILTH_CAMPAIGN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  TILTH_CAMPAIGN_TEST_WORK="${CMAKE_CURRENT_BINARY_DIR}/campaign-work")
+# The campaign suites read the run store directly, and run mpirun when the program has MPI.
+find_package(SQLite3 REQUIRED)
+target_link_libraries(tilth_calibration_tests PRIVATE SQLite::SQLite3)
+get_target_property(TILTH_CALIBRATE_HAVE_MPI tilth-calibrate TILTH_HAVE_MPI)
+if(TILTH_CALIBRATE_HAVE_MPI)
+  target_compile_definitions(tilth_calibration_tests PRIVATE TILTH_CALIBRATION_HAVE_MPI=1 TILTH_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 add_dependencies(tilth_calibration_tests tilth-calibrate)
 tilth_set_warnings(tilth_calibration_tests)
 
@@ -22,3 +31,13 @@ foreach(suite designs models json_csv anova paper_pb paper_bbd steepest optimize
   add_test(NAME calibration.${suite} COMMAND tilth_calibration_tests --test-suite=${suite} --no-version)
   set_tests_properties(calibration.${suite} PROPERTIES LABELS calibration TIMEOUT 120)
 endforeach()
+
+# The DEM campaign suites run simulations: one at a time (they share the work folder and the
+# cores), the uninterrupted tiny campaign of `campaign` being the reference of the others.
+foreach(suite campaign resume mpi)
+  add_test(NAME calibration.${suite} COMMAND tilth_calibration_tests --test-suite=${suite} --no-version)
+  set_tests_properties(calibration.${suite} PROPERTIES LABELS "calibration;campaign" TIMEOUT 600
+    RESOURCE_LOCK tilth_calibration_campaign)
+endforeach()
+set_tests_properties(calibration.campaign PROPERTIES FIXTURES_SETUP tilth_campaign_reference)
+set_tests_properties(calibration.resume calibration.mpi PROPERTIES FIXTURES_REQUIRED tilth_campaign_reference)

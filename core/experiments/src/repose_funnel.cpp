@@ -98,7 +98,7 @@ void derive_funnel(ResolvedParameters& p) {
 }
 
 ExperimentResult run_funnel(const ResolvedParameters& p, std::uint64_t seed, const RunOptions& options) {
-  SoilWorld world = make_soil_world(p, options.plugins);
+  SoilWorld world = make_soil_world(p, options.plugins, options.threads);
   Simulation& sim = *world.simulation;
   ExperimentResult result = start_result(p, seed, world.plugins);
   const Funnel f = funnel_of(p);

@@ -120,8 +120,8 @@ struct BedWorld {
   double container_height = 0.0;
 };
 
-BedWorld make_bed_world(const ResolvedParameters& p, const std::shared_ptr<PluginHost>& plugins, double container_height) {
-  BedWorld world{make_soil_world(p, plugins), 0, 0.5 * p.number("container_diameter"), container_height};
+BedWorld make_bed_world(const ResolvedParameters& p, const RunOptions& options, double container_height) {
+  BedWorld world{make_soil_world(p, options.plugins, options.threads), 0, 0.5 * p.number("container_diameter"), container_height};
   Material wall = p.text("container_material") == "glass" ? glass_material() : steel_material(p);
   if (p.text("container_material") == "65mn") wall.name = "65mn_container";  // its own contact coefficients
   world.container = world.soil.add_wall_material(wall, p.number("container_restitution"), p.number("container_friction"),
@@ -213,7 +213,7 @@ ExperimentResult run_rod(const ResolvedParameters& p, std::uint64_t seed, const 
   pour.sizes = sizes;
   pour.count = pour_count;  // rate 0: as fast as they fit
   const double cup_height = std::max(pour.region.z_max, depth) + 4.0 * r_max;
-  BedWorld poured = make_bed_world(p, options.plugins, cup_height);
+  BedWorld poured = make_bed_world(p, options, cup_height);
   Simulation& first = *poured.soil.simulation;
   ExperimentResult result = start_result(p, seed, poured.soil.plugins);
   first.add_source(make_insertion(pour, seed), poured.soil.soil);
@@ -224,7 +224,7 @@ ExperimentResult run_rod(const ResolvedParameters& p, std::uint64_t seed, const 
   if (!first.sources_finished()) throw Error(fmt::format("rod-drop: only {} of {} spheres could be poured into the container", first.particles().size(), pour_count));
 
   // --- strike off at the bed depth, settle again in a fresh world ---
-  BedWorld bed = make_bed_world(p, options.plugins, cup_height);
+  BedWorld bed = make_bed_world(p, options, cup_height);
   Simulation& sim = *bed.soil.simulation;
   const auto& poured_particles = first.particles();
   double poured_top = 0.0;
@@ -235,9 +235,10 @@ ExperimentResult run_rod(const ResolvedParameters& p, std::uint64_t seed, const 
   }
   if (poured_top < depth - 2.0 * r_max)
     result.notes.push_back(fmt::format("the poured bed reached only {:.4g} m, below bed_depth = {:.4g} m", poured_top + r_max, depth));
+
   // --- the rod, parked out of reach while the bed settles ---
-  // It joins the world before the first step: a body added to a running simulation is not
-  // among the bodies whose contact candidates the engine tracks (see the report).
+  // It joins the world before the first step: the engine gathers each body's contact candidates
+  // at neighbour rebuilds, and a body added after the first step had none (an out-of-range read).
   const double rod_radius = 0.5 * p.number("rod_diameter"), rod_length = p.number("rod_length");
   const double mass = p.number("rod_density") * pi * rod_radius * rod_radius * rod_length;
   const bool free = p.text("rod_motion") == "free";

@@ -187,7 +187,7 @@ bool settle(Simulation& sim, double speed, double creep, double after, double li
 }
 
 ExperimentResult run_slope(const ResolvedParameters& p, std::uint64_t seed, const RunOptions& options) {
-  SoilWorld world = make_soil_world(p, options.plugins);
+  SoilWorld world = make_soil_world(p, options.plugins, options.threads);
   Simulation& sim = *world.simulation;
   // The mould is smooth: it shapes the lump without carrying it.
   Material mould_material = steel_material(p);
@@ -225,7 +225,7 @@ ExperimentResult run_slope(const ResolvedParameters& p, std::uint64_t seed, cons
   mould.material = mould_id;
   const GeometryId mould_geometry = sim.add_geometry(mould);
   sim.add_source(make_insertion(cloud, seed), world.soil);
-  attach_observers(sim, options, "lump and tilt", std::nullopt, result);
+  attach_observers(sim, options, "lump_and_tilt", std::nullopt, result);
   // At rest: no sphere faster than settle_speed and the lump creeping at a tenth of sliding_speed.
   const double creep = 0.1 * p.number("sliding_speed");
   bool at_rest = settle(sim, settle_speed, creep, 0.02, settle_limit);

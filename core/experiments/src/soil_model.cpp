@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -178,7 +179,7 @@ MaterialId SoilWorld::add_wall_material(const Material& material, double restitu
   return id;
 }
 
-SoilWorld make_soil_world(const ResolvedParameters& p, std::shared_ptr<PluginHost> plugins) {
+SoilWorld make_soil_world(const ResolvedParameters& p, std::shared_ptr<PluginHost> plugins, int threads) {
   SoilWorld world;
   world.simulation = std::make_unique<Simulation>(plugins ? std::move(plugins) : std::make_shared<PluginHost>());
   Simulation& sim = *world.simulation;
@@ -195,6 +196,7 @@ SoilWorld make_soil_world(const ResolvedParameters& p, std::shared_ptr<PluginHos
   world.steel = world.add_wall_material(steel, p.number("steel_restitution"), p.number("steel_friction"), p.number("steel_rolling_friction"));
   sim.settings().gravity = Vec3(0.0, 0.0, -p.number("gravity"));
   sim.settings().rayleigh_fraction = p.number("rayleigh_fraction");
+  sim.settings().threads = std::max(1, threads);
   return world;
 }
 

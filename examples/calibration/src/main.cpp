@@ -27,6 +27,8 @@ constexpr Verb verb_table[] = {
     {"steepest", tilth::calibration::verbs::steepest, "path of steepest ascent/descent from a first-order model"},
     {"optimize", tilth::calibration::verbs::optimize, "settings that hit a target response inside the box"},
     {"relative-error", tilth::calibration::verbs::relative_error, "relative error of responses against a measurement"},
+    {"run", tilth::calibration::verbs::run, "run a DEM calibration campaign end to end and write its report"},
+    {"run-one", tilth::calibration::verbs::run_one, "one simulation of a campaign (what its child processes run)"},
 };
 
 void print_usage(std::FILE* to) {

@@ -18,5 +18,7 @@ int anova(Arguments args);
 int optimize(Arguments args);
 int steepest(Arguments args);
 int relative_error(Arguments args);
+int run(Arguments args);
+int run_one(Arguments args);
 
 }  // namespace tilth::calibration::verbs

@@ -52,6 +52,8 @@ struct RunOptions {
   std::optional<double> frame_interval;
   // The plugin host; null = a default one (TILTH_PLUGIN_PATH, then the installed plugin folder).
   std::shared_ptr<PluginHost> plugins;
+  // Stepping threads of the engine; the observables do not depend on it.
+  int threads = 1;
 };
 
 struct ExperimentResult {

@@ -61,6 +61,7 @@ struct SoilWorld {
   MaterialId add_wall_material(const Material& material, double restitution, double friction, double rolling_friction);
 };
 
-[[nodiscard]] SoilWorld make_soil_world(const ResolvedParameters& parameters, std::shared_ptr<PluginHost> plugins);
+// `threads`: the engine's stepping threads (results are the same for any count).
+[[nodiscard]] SoilWorld make_soil_world(const ResolvedParameters& parameters, std::shared_ptr<PluginHost> plugins, int threads = 1);
 
 }  // namespace tilth::experiments

@@ -1,0 +1,332 @@
+// SPDX-License-Identifier: MIT
+#include "campaign.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+
+#include "embedded_campaigns.hpp"
+#include "tilth/experiments/experiments.hpp"
+#include "tilth/experiments/observable_file.hpp"
+
+namespace tilth::calibration::campaign {
+namespace {
+
+namespace ex = tilth::experiments;
+
+// Messages as "FILE:LINE:COLUMN: KEY: what", the observable-file reader's convention.
+class Reader {
+ public:
+  explicit Reader(std::filesystem::path file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& what) const {
+    const YAML::Mark mark = node.Mark();
+    if (mark.line >= 0)
+      throw CampaignError(fmt::format("{}:{}:{}: {}: {}", file_.string(), mark.line + 1, mark.column + 1, key, what));
+    throw CampaignError(fmt::format("{}: {}: {}", file_.string(), key, what));
+  }
+
+  // Rejects keys other than `allowed`: a misspelt key would otherwise silently take a default.
+  void only(const YAML::Node& map, const std::string& key, std::initializer_list<const char*> allowed) const {
+    if (!map.IsMap()) fail(map, key, "must be a mapping");
+    for (const auto& entry : map) {
+      const auto name = entry.first.as<std::string>();
+      if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return name == a; })) {
+        std::string list;
+        for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        fail(entry.first, join(key, name), fmt::format("unknown key (valid: {})", list));
+      }
+    }
+  }
+
+  std::string text(const YAML::Node& map, const std::string& parent, const char* key) const {
+    const YAML::Node node = map[key];
+    if (!node) fail(map, join(parent, key), "missing");
+    if (!node.IsScalar()) fail(node, join(parent, key), "must be a single value");
+    return node.as<std::string>();
+  }
+  std::string text_or(const YAML::Node& map, const std::string& parent, const char* key, std::string fallback) const {
+    return map[key] ? text(map, parent, key) : fallback;
+  }
+  double number(const YAML::Node& map, const std::string& parent, const char* key) const {
+    const std::string value = text(map, parent, key);
+    try {
+      std::size_t used = 0;
+      const double x = std::stod(value, &used);
+      if (used == value.size() && std::isfinite(x)) return x;
+    } catch (const std::exception&) {
+    }
+    fail(map[key], join(parent, key), fmt::format("'{}' is not a number", value));
+  }
+  double number_or(const YAML::Node& map, const std::string& parent, const char* key, double fallback) const {
+    return map[key] && !map[key].IsNull() ? number(map, parent, key) : fallback;
+  }
+  int integer_or(const YAML::Node& map, const std::string& parent, const char* key, int fallback, int min, int max) const {
+    if (!map[key]) return fallback;
+    const double x = number(map, parent, key);
+    if (x != std::floor(x) || x < min || x > max)
+      fail(map[key], join(parent, key), fmt::format("must be a whole number in {} .. {}", min, max));
+    return static_cast<int>(x);
+  }
+  bool boolean_or(const YAML::Node& map, const std::string& parent, const char* key, bool fallback) const {
+    if (!map[key]) return fallback;
+    const std::string v = text(map, parent, key);
+    if (v == "true") return true;
+    if (v == "false") return false;
+    fail(map[key], join(parent, key), "must be true or false");
+  }
+
+  static std::string join(const std::string& parent, const std::string& key) {
+    return parent.empty() ? key : parent + "." + key;
+  }
+  [[nodiscard]] const std::filesystem::path& file() const { return file_; }
+
+ private:
+  std::filesystem::path file_;
+};
+
+ex::ParameterSet parameter_set(const Settings& settings) {
+  ex::ParameterSet set;
+  for (const auto& [key, value] : settings) set.assign(key + "=" + value);
+  return set;
+}
+
+// The interval a factor may be moved in: the spec's range, pulled in by a millionth of its
+// width at an exclusive bound (restitution > 0).
+std::pair<double, double> valid_interval(const ex::ParameterSpec& spec) {
+  const double width = spec.maximum - spec.minimum;
+  return {spec.minimum + (spec.minimum_exclusive ? 1e-6 * width : 0.0),
+          spec.maximum - (spec.maximum_exclusive ? 1e-6 * width : 0.0)};
+}
+
+}  // namespace
+
+const Settings& Campaign::settings_for(const std::string& experiment) const {
+  static const Settings none;
+  for (const auto& [experiment_name, s] : settings)
+    if (experiment_name == experiment) return s;
+  return none;
+}
+
+const Factor& Campaign::factor(const std::string& symbol) const {
+  for (const auto& f : factors)
+    if (f.symbol == symbol) return f;
+  throw CampaignError(fmt::format("{}: no factor '{}'", file.string(), symbol));
+}
+
+Campaign load_campaign(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw CampaignError(fmt::format("{}: campaign file not found", path.string()));
+  const Reader r(path);
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path.string());
+  } catch (const YAML::Exception& e) {
+    throw CampaignError(fmt::format("{}:{}:{}: {}", path.string(), e.mark.line + 1, e.mark.column + 1, e.msg));
+  }
+  r.only(root, "", {"name", "description", "seed", "measurements", "target", "settings", "factors", "screening", "steepest",
+                    "box_behnken", "verification", "paper_data"});
+  Campaign c;
+  c.file = path;
+  const auto base = path.parent_path();
+  c.name = r.text(root, "", "name");
+  c.description = r.text_or(root, "", "description", "");
+  c.seed = static_cast<std::uint64_t>(r.integer_or(root, "", "seed", 1, 0, 1 << 30));
+
+  // Fixed settings per experiment; each experiment must exist.
+  if (const YAML::Node settings = root["settings"]) {
+    if (!settings.IsMap()) r.fail(settings, "settings", "must map experiment names to their parameters");
+    for (const auto& entry : settings) {
+      const auto experiment = entry.first.as<std::string>();
+      try {
+        (void)ex::experiment_definition(experiment);
+      } catch (const std::exception& e) {
+        r.fail(entry.first, "settings." + experiment, e.what());
+      }
+      Settings s;
+      if (!entry.second.IsMap()) r.fail(entry.second, "settings." + experiment, "must be a mapping of parameters");
+      for (const auto& kv : entry.second) s.emplace_back(kv.first.as<std::string>(), kv.second.as<std::string>());
+      try {
+        (void)ex::resolve_parameters(experiment, parameter_set(s));
+      } catch (const std::exception& e) {
+        r.fail(entry.second, "settings." + experiment, e.what());
+      }
+      c.settings.emplace_back(experiment, std::move(s));
+    }
+  }
+
+  // The measurements: a physical observable file.
+  const std::string measurements = r.text(root, "", "measurements");
+  c.measurements = std::filesystem::path(measurements).is_absolute() ? std::filesystem::path(measurements) : base / measurements;
+  if (!std::filesystem::exists(c.measurements))
+    r.fail(root["measurements"], "measurements", fmt::format("measurement file '{}' not found", c.measurements.string()));
+  ex::ObservableFile physical;
+  try {
+    physical = ex::read_observable_file(c.measurements);
+  } catch (const std::exception& e) {
+    r.fail(root["measurements"], "measurements", e.what());
+  }
+  const auto measured = [&](const std::string& experiment, const std::string& observable) -> const ex::Observable* {
+    for (const auto& record : physical.records)
+      if (record.experiment == experiment)
+        if (const auto* o = record.find(observable)) return o;
+    return nullptr;
+  };
+
+  const auto check_experiment = [&](const YAML::Node& node, const std::string& key, const std::string& name) {
+    try {
+      (void)ex::experiment_definition(name);
+    } catch (const std::exception& e) {
+      r.fail(node, key, e.what());
+    }
+  };
+
+  // The target: a measured observable with an sd (the file's, or one the campaign states).
+  const YAML::Node target = root["target"];
+  if (!target) r.fail(root, "target", "missing");
+  r.only(target, "target", {"experiment", "observable", "sd"});
+  c.target.experiment = r.text(target, "target", "experiment");
+  check_experiment(target["experiment"], "target.experiment", c.target.experiment);
+  c.target.observable = r.text(target, "target", "observable");
+  const ex::Observable* goal = measured(c.target.experiment, c.target.observable);
+  if (!goal)
+    r.fail(target["observable"], "target.observable",
+           fmt::format("the measurement file {} has no {} for {}", c.measurements.string(), c.target.observable,
+                       c.target.experiment));
+  c.target.value = goal->estimate.value;
+  c.target.unit = goal->unit;
+  if (std::isfinite(goal->estimate.sd)) {
+    c.target.sd = goal->estimate.sd;
+    c.target.sd_source = "measurement file";
+  } else if (target["sd"] && !target["sd"].IsNull()) {
+    c.target.sd = r.number(target, "target", "sd");
+    c.target.sd_source = "campaign file (stated there, not measured)";
+  } else {
+    r.fail(target, "target.sd",
+           fmt::format("the target {} of {} has no sd: the measurement file {} gives none, so state one here", c.target.observable,
+                       c.target.experiment, c.measurements.string()));
+  }
+  if (!(c.target.sd > 0.0)) r.fail(target, "target.sd", "must be > 0");
+
+  // Factors: parameters of the target experiment, screening levels inside the valid range.
+  const YAML::Node factors = root["factors"];
+  if (!factors || !factors.IsSequence() || factors.size() < 2) r.fail(root, "factors", "must list at least two factors");
+  const auto& settings_target = c.settings_for(c.target.experiment);
+  for (std::size_t i = 0; i < factors.size(); ++i) {
+    const YAML::Node f = factors[i];
+    const std::string key = fmt::format("factors[{}]", i);
+    r.only(f, key, {"symbol", "parameter", "low", "high"});
+    Factor factor;
+    factor.symbol = r.text(f, key, "symbol");
+    factor.parameter = r.text(f, key, "parameter");
+    factor.low = r.number(f, key, "low");
+    factor.high = r.number(f, key, "high");
+    if (!(factor.low < factor.high)) r.fail(f, key, "low must be below high");
+    for (const auto& other : c.factors)
+      if (other.symbol == factor.symbol || other.parameter == factor.parameter)
+        r.fail(f, key, fmt::format("factor {} ({}) is listed twice", factor.symbol, factor.parameter));
+    for (const char* level : {"low", "high"}) {
+      Settings s = settings_target;
+      s.emplace_back(factor.parameter, fmt::format("{}", std::string(level) == "low" ? factor.low : factor.high));
+      try {
+        const auto resolved = ex::resolve_parameters(c.target.experiment, parameter_set(s));
+        std::tie(factor.valid_min, factor.valid_max) = valid_interval(resolved.spec(factor.parameter));
+      } catch (const std::exception& e) {
+        r.fail(f[level], key + "." + level, e.what());
+      }
+    }
+    c.factors.push_back(factor);
+  }
+
+  if (const YAML::Node s = root["screening"]) {
+    r.only(s, "screening", {"runs", "centre_points", "alpha", "max_factors", "factors"});
+    c.screening_runs = r.integer_or(s, "screening", "runs", 12, 4, 48);
+    c.screening_centre = r.integer_or(s, "screening", "centre_points", 3, 0, 20);
+    c.screening_alpha = r.number_or(s, "screening", "alpha", 0.05);
+    c.screening_max = r.integer_or(s, "screening", "max_factors", 4, 1, 7);
+    if (const YAML::Node chosen = s["factors"]) {
+      if (!chosen.IsSequence()) r.fail(chosen, "screening.factors", "must be a list of factor symbols");
+      for (const auto& symbol : chosen) {
+        const auto name = symbol.as<std::string>();
+        if (std::none_of(c.factors.begin(), c.factors.end(), [&](const Factor& f) { return f.symbol == name; }))
+          r.fail(symbol, "screening.factors", fmt::format("'{}' is not one of the factors", name));
+        c.steepest_factors.push_back(name);
+      }
+    }
+  }
+  if (const YAML::Node s = root["steepest"]) {
+    r.only(s, "steepest", {"rule", "step", "runs", "start"});
+    c.steepest_rule = r.text_or(s, "steepest", "rule", c.steepest_rule);
+    if (c.steepest_rule != "sign" && c.steepest_rule != "proportional") r.fail(s["rule"], "steepest.rule", "must be sign or proportional");
+    c.steepest_step = r.number_or(s, "steepest", "step", c.steepest_step);
+    if (!(c.steepest_step > 0.0)) r.fail(s["step"], "steepest.step", "must be > 0");
+    c.steepest_runs = r.integer_or(s, "steepest", "runs", c.steepest_runs, 2, 50);
+    c.steepest_start = r.text_or(s, "steepest", "start", c.steepest_start);
+    if (c.steepest_start != "corner" && c.steepest_start != "centre") r.fail(s["start"], "steepest.start", "must be corner or centre");
+  }
+  if (const YAML::Node s = root["box_behnken"]) {
+    r.only(s, "box_behnken", {"centre_points", "model", "reduce", "centre_step"});
+    c.bbd_centre = r.integer_or(s, "box_behnken", "centre_points", c.bbd_centre, 2, 20);
+    c.bbd_model = r.text_or(s, "box_behnken", "model", c.bbd_model);
+    c.bbd_reduce = r.boolean_or(s, "box_behnken", "reduce", c.bbd_reduce);
+    c.bbd_centre_step = r.integer_or(s, "box_behnken", "centre_step", 0, 0, c.steepest_runs);
+  }
+  if (const YAML::Node v = root["verification"]) {
+    if (!v.IsSequence()) r.fail(v, "verification", "must be a list");
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const std::string key = fmt::format("verification[{}]", i);
+      r.only(v[i], key, {"experiment", "observable", "replicates", "paper"});
+      Verification check;
+      check.experiment = r.text(v[i], key, "experiment");
+      check_experiment(v[i]["experiment"], key + ".experiment", check.experiment);
+      try {
+        (void)ex::resolve_parameters(check.experiment, parameter_set(c.settings_for(check.experiment)));
+      } catch (const std::exception& e) {
+        r.fail(v[i], key, e.what());
+      }
+      check.observable = r.text(v[i], key, "observable");
+      const ex::Observable* m = measured(check.experiment, check.observable);
+      if (!m)
+        r.fail(v[i]["observable"], key + ".observable",
+               fmt::format("the measurement file {} has no {} for {}", c.measurements.string(), check.observable, check.experiment));
+      check.measured = m->estimate.value;
+      check.unit = m->unit;
+      check.replicates = r.integer_or(v[i], key, "replicates", 1, 1, 50);
+      if (v[i]["paper"]) {
+        check.paper_value = r.number(v[i], key, "paper");
+        check.has_paper_value = true;
+      }
+      c.verification.push_back(check);
+    }
+  }
+  if (root["paper_data"]) {
+    const std::string p = r.text(root, "", "paper_data");
+    c.paper_data = std::filesystem::path(p).is_absolute() ? std::filesystem::path(p) : base / p;
+    if (!std::filesystem::exists(*c.paper_data / "table7_steepest_ascent.csv"))
+      r.fail(root["paper_data"], "paper_data", fmt::format("'{}' holds no table7_steepest_ascent.csv", c.paper_data->string()));
+  }
+  return c;
+}
+
+std::filesystem::path write_embedded_campaign(const std::filesystem::path& directory, bool full_scale) {
+  std::filesystem::create_directories(directory);
+  const auto write = [&](const char* name, std::string_view text) {
+    std::ofstream out(directory / name, std::ios::binary);
+    out << text;
+    if (!out) throw CampaignError(fmt::format("{}: cannot write the embedded campaign", (directory / name).string()));
+  };
+  write("paper_measurements.yaml", embedded::paper_measurements);
+  const char* name = full_scale ? "paper_full.yaml" : "paper_small.yaml";
+  std::string text(full_scale ? embedded::paper_full : embedded::paper_small);
+  // The embedded copy points at the paper's tables where this build found them.
+  const std::string marker = "paper_data: ../data/paper";
+  if (const auto at = text.find(marker); at != std::string::npos)
+    text.replace(at, marker.size(), std::string("paper_data: ") + embedded::paper_data_dir);
+  write(name, text);
+  return directory / name;
+}
+
+}  // namespace tilth::calibration::campaign

@@ -1,0 +1,518 @@
+// SPDX-License-Identifier: MIT
+#include "driver.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+
+#include "tilth_calibrate/anova.hpp"
+#include "tilth_calibrate/csv.hpp"
+#include "tilth_calibrate/design.hpp"
+#include "tilth_calibrate/errors.hpp"
+#include "tilth_calibrate/optimize.hpp"
+#include "tilth_calibrate/plots.hpp"
+#include "tilth_calibrate/report.hpp"
+#include "tilth_calibrate/steepest.hpp"
+
+namespace tilth::calibration::campaign {
+namespace ex = tilth::experiments;
+namespace fs = std::filesystem;
+namespace {
+
+// The report is built once and rendered twice, so Markdown and HTML always agree.
+class Report {
+ public:
+  void heading(int level, const std::string& text) {
+    md_ += fmt::format("\n{} {}\n\n", std::string(static_cast<std::size_t>(level), '#'), text);
+    html_ += fmt::format("<h{0}>{1}</h{0}>\n", level, escape(text));
+  }
+  void paragraph(const std::string& text) {
+    md_ += text + "\n\n";
+    html_ += "<p>" + escape(text) + "</p>\n";
+  }
+  void table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows) {
+    const auto line = [](const std::vector<std::string>& cells) {
+      std::string s = "|";
+      for (const auto& c : cells) s += " " + c + " |";
+      return s + "\n";
+    };
+    md_ += line(header);
+    md_ += line(std::vector<std::string>(header.size(), "---"));
+    for (const auto& r : rows) md_ += line(r);
+    md_ += "\n";
+    html_ += "<table>\n<tr>";
+    for (const auto& h : header) html_ += "<th>" + escape(h) + "</th>";
+    html_ += "</tr>\n";
+    for (const auto& r : rows) {
+      html_ += "<tr>";
+      for (const auto& c : r) html_ += "<td>" + escape(c) + "</td>";
+      html_ += "</tr>\n";
+    }
+    html_ += "</table>\n";
+  }
+  void preformatted(const std::string& text) {
+    md_ += "```\n" + text + (text.ends_with('\n') ? "" : "\n") + "```\n\n";
+    html_ += "<pre>" + escape(text) + "</pre>\n";
+  }
+  void figure(const std::string& relative, const std::string& caption) {
+    md_ += fmt::format("![{}]({})\n\n", caption, relative);
+    html_ += fmt::format("<figure><img src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>\n", escape(relative),
+                         escape(caption), escape(caption));
+  }
+  void write(const fs::path& directory, const std::string& title) const {
+    write_text_file(directory / "report.md", "# " + title + "\n" + md_);
+    write_text_file(directory / "report.html",
+                    "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + escape(title) +
+                        "</title>\n<style>body{font-family:sans-serif;max-width:70em;margin:auto}"
+                        "table{border-collapse:collapse}td,th{border:1px solid #999;padding:2px 6px;text-align:right}"
+                        "img{max-width:45em}</style></head><body>\n<h1>" +
+                        escape(title) + "</h1>\n" + html_ + "</body></html>\n");
+  }
+
+ private:
+  static std::string escape(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+      if (c == '<') out += "&lt;";
+      else if (c == '>') out += "&gt;";
+      else if (c == '&') out += "&amp;";
+      else if (c == '"') out += "&quot;";
+      else out += c;
+    }
+    return out;
+  }
+  std::string md_;
+  std::string html_;
+};
+
+std::string num(double x, int digits = 4) {
+  if (!std::isfinite(x)) return "";
+  return fmt::format("{:.{}g}", x, digits);
+}
+
+// A factor level as a run parameter: 10 significant digits, so a step of 0.15 stays 0.35.
+std::string level(double x) { return format_level(x); }
+
+std::vector<FactorRange> ranges_of(const std::vector<const Factor*>& factors) {
+  std::vector<FactorRange> r;
+  for (const auto* f : factors) r.push_back({f->symbol, f->low, f->high});
+  return r;
+}
+
+double clip(const Factor& f, double x) { return std::clamp(x, f.valid_min, f.valid_max); }
+
+// Seeds: one block of 1000 per stage, so adding a run to one stage changes no other's seeds.
+std::uint64_t seed_of(const Campaign& c, int stage, std::size_t run) { return c.seed + 1000u * static_cast<std::uint64_t>(stage) + run; }
+
+double response_of(const ex::ObservableRecord& record, const std::string& observable, const std::string& label) {
+  const auto* o = record.find(observable);
+  if (!o || !std::isfinite(o->estimate.value))
+    throw CampaignError(fmt::format("{}: the run measured no {}", label, observable));
+  return o->estimate.value;
+}
+
+// The request for a point: the experiment's fixed settings, then the factor values.
+RunRequest request_at(const Campaign& c, const std::string& experiment, const std::vector<std::pair<const Factor*, double>>& values,
+                      std::string label, std::uint64_t seed) {
+  RunRequest r;
+  r.experiment = experiment;
+  r.parameters = c.settings_for(experiment);
+  for (const auto& [f, v] : values) r.parameters.emplace_back(f->parameter, level(v));
+  r.label = std::move(label);
+  r.seed = seed;
+  return r;
+}
+
+void anova_table(Report& report, const ModelFit& fit) {
+  std::vector<std::vector<std::string>> rows;
+  const auto add = [&](const std::string& name, const AnovaLine& a) {
+    rows.push_back({name, num(a.ss, 5), num(a.df, 3), num(a.ms, 5), num(a.f, 5), std::isfinite(a.p) ? format_p_value(a.p) : ""});
+  };
+  add("Model", fit.model);
+  for (const auto& t : fit.terms)
+    if (!t.term.is_intercept()) add(t.name, t.anova);
+  add("Residual", fit.residual);
+  if (fit.lack_of_fit) add("Lack of fit", *fit.lack_of_fit);
+  if (fit.pure_error) add("Pure error", *fit.pure_error);
+  add("Cor total", fit.cor_total);
+  report.table({"Source", "Sum of squares", "df", "Mean square", "F", "p"}, rows);
+  report.paragraph(fmt::format("R² {}, adjusted R² {}, predicted R² {}, adequate precision {}, std. dev. {}, C.V. {} %.",
+                               num(fit.r2), num(fit.adj_r2), num(fit.pred_r2), num(fit.adeq_precision), num(fit.std_dev),
+                               num(fit.cv_percent)));
+  for (const auto& note : fit.notes) report.paragraph("Note: " + note);
+}
+
+void add_figures(Report& report, const fs::path& out, const PlotOutput& plots, const std::string& what) {
+  for (const auto& image : plots.images) {
+    // "surface_G_C" -> "surface G-C": the file names say which figure and which factor pair.
+    std::string name = image.stem().string();
+    const auto first = name.find('_');
+    if (first != std::string::npos) {
+      name[first] = ' ';
+      std::replace(name.begin(), name.end(), '_', '-');
+    }
+    report.figure(fs::relative(image, out).generic_string(), fmt::format("{}: {}", what, name));
+  }
+  if (!plots.gnuplot_found)
+    report.paragraph("gnuplot was not found, so the figures are left as data and scripts in " +
+                     fs::relative(plots.files.empty() ? out : plots.files.front().parent_path(), out).generic_string());
+}
+
+std::optional<CsvTable> paper_table(const Campaign& c, const char* name) {
+  if (!c.paper_data || !fs::exists(*c.paper_data / name)) return std::nullopt;
+  return read_csv(*c.paper_data / name);
+}
+
+}  // namespace
+
+fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& display, const DriverOptions& options) {
+  const fs::path& out = options.out;
+  fs::create_directories(out / "figures");
+  fs::create_directories(out / "tables");
+  Report report;
+  const Target& target = c.target;
+  report.paragraph(c.description);
+  report.paragraph(fmt::format("Target: {} of {} = {} {} (sd {}, {}), from {}.", target.observable, target.experiment,
+                               num(target.value, 6), target.unit, num(target.sd), target.sd_source,
+                               c.measurements.filename().string()));
+  {
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& [experiment, settings] : c.settings) {
+      std::string text;
+      for (const auto& [k, v] : settings) text += (text.empty() ? "" : ", ") + k + " = " + v;
+      rows.push_back({experiment, text});
+    }
+    report.heading(2, "Simulation settings");
+    report.table({"Experiment", "Fixed parameters"}, rows);
+  }
+
+  // ---------------- 1. Plackett-Burman screening ----------------
+  std::vector<const Factor*> all;
+  for (const auto& f : c.factors) all.push_back(&f);
+  const auto all_ranges = ranges_of(all);
+  std::vector<std::string> names;
+  for (const auto* f : all) names.push_back(f->symbol);
+  const Design pb = with_centre_points(plackett_burman(static_cast<int>(all.size()), c.screening_runs, 0), c.screening_centre);
+  const Eigen::MatrixXd pb_actual = coded_to_actual(pb.coded, all_ranges);
+  std::vector<RunRequest> requests;
+  for (Eigen::Index i = 0; i < pb_actual.rows(); ++i) {
+    std::vector<std::pair<const Factor*, double>> values;
+    for (std::size_t j = 0; j < all.size(); ++j) values.emplace_back(all[j], pb_actual(i, static_cast<Eigen::Index>(j)));
+    requests.push_back(request_at(c, target.experiment, values, fmt::format("screening run {}", i + 1), seed_of(c, 1, static_cast<std::size_t>(i))));
+  }
+  const auto pb_records = runner.run("screening", requests);
+  Eigen::VectorXd pb_y(pb_actual.rows());
+  for (Eigen::Index i = 0; i < pb_y.size(); ++i)
+    pb_y(i) = response_of(pb_records[static_cast<std::size_t>(i)], target.observable, requests[static_cast<std::size_t>(i)].label);
+  const ModelFit pb_fit = fit_model(all_ranges, model_terms("linear", names), pb_actual, pb_y, target.observable);
+
+  report.heading(2, "1. Plackett–Burman screening");
+  report.paragraph(fmt::format("{}; {} centre runs with seeds of their own, so pure error is the scatter between seeds.",
+                               pb.description, c.screening_centre));
+  {
+    std::vector<std::string> header = {"Run", "Seed"};
+    for (const auto& n : names) header.push_back(n);
+    header.push_back(target.observable + " (" + target.unit + ")");
+    std::vector<std::vector<std::string>> rows;
+    for (Eigen::Index i = 0; i < pb_actual.rows(); ++i) {
+      std::vector<std::string> row = {std::to_string(i + 1), std::to_string(requests[static_cast<std::size_t>(i)].seed)};
+      for (Eigen::Index j = 0; j < pb_actual.cols(); ++j) row.push_back(level(pb_actual(i, j)));
+      row.push_back(num(pb_y(i), 5));
+      rows.push_back(row);
+    }
+    report.table(header, rows);
+    write_csv(out / "tables" / "screening.csv", header, rows);
+  }
+  report.heading(3, "ANOVA of the first-order model (Table 6)");
+  anova_table(report, pb_fit);
+  PlotOptions plot_options;
+  plot_options.directory = out / "figures" / "screening";
+  add_figures(report, out, write_pareto_chart(pb_fit, plot_options), "Pareto chart of standardised effects (Figure 12)");
+
+  // Which factors go on: by hand (screening.factors), else p < alpha, largest |t| first.
+  std::vector<const Factor*> moving;
+  std::string choice_rule;
+  if (!c.steepest_factors.empty()) {
+    for (const auto& s : c.steepest_factors) moving.push_back(&c.factor(s));
+    choice_rule = "chosen in the campaign file (screening.factors)";
+  } else {
+    std::vector<std::pair<double, const Factor*>> ranked;
+    for (const auto* f : all) {
+      const auto& t = pb_fit.term(f->symbol);
+      ranked.emplace_back(std::abs(t.t_value()), f);
+    }
+    std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (const auto& [t, f] : ranked)
+      if (pb_fit.term(f->symbol).anova.p < c.screening_alpha && static_cast<int>(moving.size()) < c.screening_max) moving.push_back(f);
+    choice_rule = fmt::format("significant at p < {} (at most {}), largest |t| first", c.screening_alpha, c.screening_max);
+    // A response surface needs at least two factors (Box-Behnken three): fill up by effect size.
+    const std::size_t wanted = std::min<std::size_t>(3, static_cast<std::size_t>(std::max(2, c.screening_max)));
+    if (moving.size() < wanted) {
+      choice_rule += fmt::format("; only {} significant, so the next largest effects were added to make {}", moving.size(), wanted);
+      for (const auto& [t, f] : ranked)
+        if (moving.size() < wanted && std::find(moving.begin(), moving.end(), f) == moving.end()) moving.push_back(f);
+    }
+  }
+  {
+    std::string list;
+    for (const auto* f : moving) list += (list.empty() ? "" : ", ") + f->symbol + " (" + f->parameter + ")";
+    report.paragraph("Factors carried on: " + list + " — " + choice_rule + ".");
+  }
+  auto finish = [&](const std::string& stage) {
+    if (options.stop_after != stage) return false;
+    report.paragraph(fmt::format("Stopped after {} (--stop-after). Choose the factors with screening.factors in the campaign "
+                                 "file and run again: the runs done so far are reused from the store.",
+                                 stage));
+    report.write(out, c.name);
+    return true;
+  };
+  if (finish("screening")) return out / "report.md";
+
+  // ---------------- 2. Steepest ascent ----------------
+  const PolynomialModel pb_model = pb_fit.polynomial();
+  const std::vector<double> centre(all.size(), 0.0);
+  const bool ascent = pb_model.predict_coded(centre) < target.value;
+  SteepestOptions so;
+  so.step = c.steepest_step;
+  so.runs = c.steepest_runs;
+  so.ascent = ascent;
+  so.rule = c.steepest_rule == "sign" ? StepRule::sign : StepRule::proportional;
+  for (const auto* f : moving) so.moving.push_back(static_cast<std::size_t>(std::find(all.begin(), all.end(), f) - all.begin()));
+  if (c.steepest_start == "corner") {
+    // Each moving factor starts at the end of its range opposite to where the path takes it,
+    // so the path crosses the screening box (Table 7 starts at G, C, E low and A high).
+    const auto gradient = pb_model.gradient_coded(centre);
+    so.start_coded = centre;
+    for (const auto j : so.moving) so.start_coded[j] = (gradient[j] > 0) == ascent ? -1.0 : 1.0;
+  }
+  const SteepestPath path = steepest_path(pb_model, so);
+  requests.clear();
+  std::vector<std::vector<double>> path_actual;
+  for (std::size_t p = 0; p < path.points.size(); ++p) {
+    std::vector<double> a = path.points[p].actual;
+    std::vector<std::pair<const Factor*, double>> values;
+    for (std::size_t j = 0; j < all.size(); ++j) {
+      a[j] = clip(*all[j], a[j]);
+      values.emplace_back(all[j], a[j]);
+    }
+    path_actual.push_back(a);
+    requests.push_back(request_at(c, target.experiment, values, fmt::format("steepest step {}", p + 1), seed_of(c, 2, p)));
+  }
+  const auto path_records = runner.run("steepest ascent", requests);
+  std::vector<double> path_y;
+  for (std::size_t p = 0; p < path_records.size(); ++p) path_y.push_back(response_of(path_records[p], target.observable, requests[p].label));
+  std::size_t best = 0;
+  if (c.bbd_centre_step > 0) best = static_cast<std::size_t>(std::min<int>(c.bbd_centre_step, static_cast<int>(path_y.size()))) - 1;
+  else
+    for (std::size_t p = 1; p < path_y.size(); ++p)
+      if (std::abs(path_y[p] - target.value) < std::abs(path_y[best] - target.value)) best = p;
+
+  report.heading(2, "2. Steepest ascent (Table 7)");
+  report.paragraph(fmt::format("Path of steepest {} of the first-order model ({}, {} coded units per step, start {}); the other "
+                               "factors stay at their centre levels; values are clipped to each parameter's valid range.",
+                               ascent ? "ascent" : "descent", path.rule, c.steepest_step, c.steepest_start));
+  {
+    std::vector<std::string> header = {"Step"};
+    for (const auto* f : moving) header.push_back(f->symbol);
+    header.insert(header.end(), {target.observable, "Relative error (%)"});
+    std::vector<std::vector<std::string>> rows;
+    for (std::size_t p = 0; p < path_y.size(); ++p) {
+      std::vector<std::string> row = {std::to_string(p + 1) + (p == best ? " (best)" : "")};
+      for (const auto j : so.moving) row.push_back(level(path_actual[p][j]));
+      row.push_back(num(path_y[p], 5));
+      row.push_back(num(relative_error_percent(path_y[p], target.value), 4));
+      rows.push_back(row);
+    }
+    report.table(header, rows);
+    write_csv(out / "tables" / "steepest.csv", header, rows);
+  }
+  if (finish("steepest")) return out / "report.md";
+
+  // ---------------- 3. Box-Behnken around the best step ----------------
+  std::vector<FactorRange> box;
+  for (const auto j : so.moving) {
+    const auto& f = *all[j];
+    const std::size_t n = path_actual.size();
+    const double at = path_actual[best][j];
+    double lo = best > 0 ? path_actual[best - 1][j] : 2 * at - path_actual[std::min(best + 1, n - 1)][j];
+    double hi = best + 1 < n ? path_actual[best + 1][j] : 2 * at - path_actual[best - 1][j];
+    if (lo > hi) std::swap(lo, hi);
+    lo = clip(f, lo);
+    hi = clip(f, hi);
+    // A factor the path hardly moved still needs a range to be a factor of the design.
+    if (hi - lo < 1e-3 * (f.high - f.low)) {
+      lo = clip(f, at - 0.25 * (f.high - f.low));
+      hi = clip(f, at + 0.25 * (f.high - f.low));
+    }
+    box.push_back({f.symbol, lo, hi});
+  }
+  const int k = static_cast<int>(box.size());
+  const Design bbd = k >= 3 ? box_behnken(k, c.bbd_centre) : central_composite(k, 1.0, c.bbd_centre);
+  const Eigen::MatrixXd bbd_actual = coded_to_actual(bbd.coded, box);
+  requests.clear();
+  for (Eigen::Index i = 0; i < bbd_actual.rows(); ++i) {
+    // Moving factors come in so.moving order, which is the order of `box`.
+    std::vector<std::pair<const Factor*, double>> ordered;
+    for (std::size_t j = 0; j < all.size(); ++j) {
+      const auto pos = std::find(so.moving.begin(), so.moving.end(), j);
+      if (pos == so.moving.end()) ordered.emplace_back(all[j], path_actual[best][j]);
+      else ordered.emplace_back(all[j], bbd_actual(i, pos - so.moving.begin()));
+    }
+    requests.push_back(request_at(c, target.experiment, ordered, fmt::format("box-behnken run {}", i + 1), seed_of(c, 3, static_cast<std::size_t>(i))));
+  }
+  const auto bbd_records = runner.run("box-behnken", requests);
+  Eigen::VectorXd bbd_y(bbd_actual.rows());
+  for (Eigen::Index i = 0; i < bbd_y.size(); ++i)
+    bbd_y(i) = response_of(bbd_records[static_cast<std::size_t>(i)], target.observable, requests[static_cast<std::size_t>(i)].label);
+  std::vector<std::string> box_names;
+  for (const auto& b : box) box_names.push_back(b.name);
+  const auto terms = model_terms(c.bbd_model, box_names);
+  ReducedFit reduced;
+  if (c.bbd_reduce) reduced = reduce_backward(box, terms, bbd_actual, bbd_y, target.observable);
+  else reduced.fit = fit_model(box, terms, bbd_actual, bbd_y, target.observable);
+  const ModelFit& bbd_fit = reduced.fit;
+
+  report.heading(2, "3. Response surface (Table 8, Table 9)");
+  report.paragraph(fmt::format("{} around steepest step {}; other factors held at that step's values.", bbd.description, best + 1));
+  {
+    std::vector<std::string> header = {"Run", "Seed"};
+    for (const auto& b : box) header.push_back(b.name);
+    header.push_back(target.observable);
+    std::vector<std::vector<std::string>> rows;
+    for (Eigen::Index i = 0; i < bbd_actual.rows(); ++i) {
+      std::vector<std::string> row = {std::to_string(i + 1), std::to_string(requests[static_cast<std::size_t>(i)].seed)};
+      for (Eigen::Index j = 0; j < bbd_actual.cols(); ++j) row.push_back(level(bbd_actual(i, j)));
+      row.push_back(num(bbd_y(i), 5));
+      rows.push_back(row);
+    }
+    report.table(header, rows);
+    write_csv(out / "tables" / "box_behnken.csv", header, rows);
+  }
+  report.heading(3, fmt::format("ANOVA ({} model{})", c.bbd_model, c.bbd_reduce ? ", backward reduction at p > 0.1" : ""));
+  if (!reduced.removed.empty()) {
+    std::string removed;
+    for (const auto& r : reduced.removed) removed += (removed.empty() ? "" : ", ") + fmt::format("{} (p {})", r.term, format_p_value(r.p));
+    report.paragraph("Removed: " + removed + ".");
+  }
+  anova_table(report, bbd_fit);
+  report.preformatted(format_coefficients(bbd_fit));
+  plot_options.directory = out / "figures" / "response_surface";
+  add_figures(report, out, write_all_plots(bbd_fit, plot_options), "Box-Behnken model (Figure 13)");
+  if (finish("box-behnken")) return out / "report.md";
+
+  // ---------------- 4. Optimisation to the target ----------------
+  const PolynomialModel bbd_model = bbd_fit.polynomial();
+  OptimizeOptions oo;
+  oo.target = target.value;
+  oo.seed = c.seed;
+  const OptimizeResult optimum = optimize_to_target(bbd_model, oo);
+  std::vector<std::pair<const Factor*, double>> chosen;
+  for (std::size_t j = 0; j < all.size(); ++j) {
+    const auto pos = std::find(so.moving.begin(), so.moving.end(), j);
+    chosen.emplace_back(all[j], pos == so.moving.end() ? path_actual[best][j] : optimum.choice.actual[static_cast<std::size_t>(pos - so.moving.begin())]);
+  }
+  report.heading(2, "4. Calibrated parameters (Eq. 13)");
+  report.paragraph(optimum.rule);
+  {
+    std::vector<std::vector<std::string>> rows;
+    const auto paper = paper_table(c, "table7_steepest_ascent.csv");  // presence says: the paper's campaign
+    const std::map<std::string, double> paper_optimum = {{"G", 0.400}, {"C", 0.040}, {"E", 0.404}, {"A", 0.522},
+                                                         {"B", 0.6},   {"D", 0.5},   {"F", 0.2}};
+    for (const auto& [f, v] : chosen) {
+      std::vector<std::string> row = {f->symbol, f->parameter, level(v),
+                                      std::find(so.moving.begin(), so.moving.end(), static_cast<std::size_t>(&*f - &c.factors[0])) != so.moving.end() ? "optimised" : "held"};
+      if (paper) row.push_back(paper_optimum.count(f->symbol) ? level(paper_optimum.at(f->symbol)) : "");
+      rows.push_back(row);
+    }
+    std::vector<std::string> header = {"Factor", "Parameter", "Value", "How"};
+    if (paper) header.push_back("Paper");
+    report.table(header, rows);
+    write_csv(out / "tables" / "calibrated.csv", header, rows);
+    report.paragraph(fmt::format("Model prediction at the choice: {} {} (target {}).", num(optimum.choice.predicted, 5), target.unit,
+                                 num(target.value, 5)));
+  }
+  if (finish("optimum")) return out / "report.md";
+
+  // ---------------- 5. Verification ----------------
+  requests.clear();
+  for (std::size_t v = 0; v < c.verification.size(); ++v)
+    for (int rep = 0; rep < c.verification[v].replicates; ++rep)
+      requests.push_back(request_at(c, c.verification[v].experiment, chosen,
+                                    fmt::format("verify {} {}", c.verification[v].experiment, rep + 1),
+                                    seed_of(c, 4, 100 * v + static_cast<std::size_t>(rep))));
+  const auto verify_records = runner.run("verification", requests);
+  report.heading(2, "5. Verification at the calibrated parameters");
+  {
+    std::vector<std::vector<std::string>> rows;
+    std::size_t at = 0;
+    bool any_paper = false;
+    for (const auto& check : c.verification) {
+      std::vector<double> values;
+      for (int rep = 0; rep < check.replicates; ++rep, ++at)
+        values.push_back(response_of(verify_records[at], check.observable, requests[at].label));
+      const double mean = std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
+      double ss = 0;
+      for (double x : values) ss += (x - mean) * (x - mean);
+      const double sd = values.size() > 1 ? std::sqrt(ss / static_cast<double>(values.size() - 1)) : std::nan("");
+      std::vector<std::string> row = {check.experiment, check.observable, num(check.measured, 5), num(mean, 5), num(sd, 3),
+                                      std::to_string(values.size()), num(relative_error_percent(mean, check.measured), 4), check.unit};
+      if (check.has_paper_value) {
+        any_paper = true;
+        row.push_back(num(check.paper_value, 5));
+        row.push_back(num(relative_error_percent(check.paper_value, check.measured), 4));
+      }
+      rows.push_back(row);
+    }
+    std::vector<std::string> header = {"Experiment", "Observable", "Measured", "Simulated (mean)", "sd", "n", "Error (%)", "Unit"};
+    if (any_paper) header.insert(header.end(), {"Paper simulated", "Paper error (%)"});
+    for (auto& r : rows) r.resize(header.size());
+    report.table(header, rows);
+    write_csv(out / "tables" / "verification.csv", header, rows);
+  }
+
+  // ---------------- the paper's own numbers ----------------
+  if (const auto t6 = paper_table(c, "table6_pb_anova_published.csv")) {
+    report.heading(2, "Side by side with the paper");
+    report.paragraph("The paper's screening ANOVA (Table 6, EDEM at full scale) next to this campaign's. A small-scale pile is a "
+                     "different condition, so the numbers are not expected to agree; the ranking of the effects is the comparison.");
+    std::vector<std::vector<std::string>> rows;
+    const auto src = t6->column("source");
+    for (std::size_t i = 0; i < t6->rows.size(); ++i) {
+      const std::string& s = t6->rows[i][src];
+      std::string ours_f, ours_p;
+      if (s == "Model") {
+        ours_f = num(pb_fit.model.f, 4);
+        ours_p = format_p_value(pb_fit.model.p);
+      } else if (std::find(names.begin(), names.end(), s) != names.end()) {
+        ours_f = num(pb_fit.term(s).anova.f, 4);
+        ours_p = format_p_value(pb_fit.term(s).anova.p);
+      } else {
+        continue;
+      }
+      rows.push_back({s, t6->rows[i][t6->column("f_value")], t6->rows[i][t6->column("p_value")], ours_f, ours_p});
+    }
+    report.table({"Source", "Paper F", "Paper p", "This campaign F", "This campaign p"}, rows);
+    if (const auto t7 = paper_table(c, "table7_steepest_ascent.csv")) {
+      std::vector<std::vector<std::string>> path_rows;
+      for (std::size_t i = 0; i < t7->rows.size(); ++i) {
+        std::vector<std::string> row = t7->rows[i];
+        row.resize(6);
+        row.push_back(i < path_y.size() ? num(path_y[i], 5) : "");
+        path_rows.push_back(row);
+      }
+      std::string ours;
+      for (const auto* f : moving) ours += (ours.empty() ? "" : ", ") + f->symbol;
+      report.paragraph(fmt::format("The paper's steepest-ascent path (Table 7, moving G, C, E, A) and this campaign's response "
+                                   "at the same step of its own path (moving {}):", ours));
+      report.table({"Step", "G", "C", "E", "A", "Paper angle", "This campaign"}, path_rows);
+    }
+  }
+  report.write(out, c.name);
+  display.message(fmt::format("report: {}", (out / "report.md").string()));
+  return out / "report.md";
+}
+
+}  // namespace tilth::calibration::campaign

@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The campaign's run store: one SQLite database (WAL journal) with one row per simulation,
+// keyed by scene hash and seed. Every state change (queued -> running -> done | failed) is
+// one transaction, so a campaign killed at any moment finds each run either finished (with
+// its observables) or not, never half-written. A run found "running" on opening was in
+// flight when the campaign died and is redone.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+struct sqlite3;
+
+namespace tilth::calibration::campaign {
+
+class StoreError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class RunStatus { queued, running, done, failed };
+[[nodiscard]] const char* status_name(RunStatus status);
+
+struct StoredRun {
+  std::string run_key;      // scene_hash/seed
+  std::string stage;        // "screening", "steepest", ...
+  std::string label;        // "screening run 3", ...
+  std::string experiment;
+  std::string parameters;   // the requested settings, "key=value" lines
+  std::string scene_hash;
+  std::uint64_t seed = 0;
+  RunStatus status = RunStatus::queued;
+  std::string observables;  // the run's observable file (YAML), when done
+  std::string message;      // why it failed
+  int attempts = 0;         // times it was started
+  double wall_seconds = 0.0;
+};
+
+class RunStore {
+ public:
+  explicit RunStore(const std::filesystem::path& file);
+  ~RunStore();
+  RunStore(const RunStore&) = delete;
+  RunStore& operator=(const RunStore&) = delete;
+
+  [[nodiscard]] std::optional<StoredRun> find(const std::string& run_key) const;
+  // Records a run as queued unless it is already known (then nothing changes).
+  void enqueue(const StoredRun& run);
+  void mark_running(const std::string& run_key);  // attempts + 1
+  void mark_done(const std::string& run_key, const std::string& observables, double wall_seconds);
+  void mark_failed(const std::string& run_key, const std::string& message, double wall_seconds);
+  // Runs left "running" by a campaign that died: back to queued. Returns how many.
+  int requeue_interrupted();
+  [[nodiscard]] std::vector<StoredRun> all() const;
+  [[nodiscard]] const std::filesystem::path& file() const { return file_; }
+
+ private:
+  void execute(const std::string& sql) const;
+  std::filesystem::path file_;
+  sqlite3* db_ = nullptr;
+};
+
+}  // namespace tilth::calibration::campaign

@@ -1,0 +1,118 @@
+// SPDX-License-Identifier: MIT
+// tilth-calibrate run [CAMPAIGN.yaml] --out DIR [--jobs N] [--resume] [--stop-after STAGE] [--full] [--quiet]
+// tilth-calibrate run-one --experiment NAME --seed S [--set key=value]... --out FILE
+//
+// `run` drives a whole campaign (campaign/driver.hpp); without a campaign file it runs the
+// embedded paper_small.yaml (--full: paper_full.yaml). Under mpirun with more than one rank,
+// rank 0 owns the store and the other ranks run the simulations (campaign/mpi.hpp).
+// `run-one` is one simulation in this process, what the campaign's child processes execute.
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <thread>
+
+#include "campaign.hpp"
+#include "cli.hpp"
+#include "driver.hpp"
+#include "mpi_executor.hpp"
+#include "runner.hpp"
+#include "store.hpp"
+#include "tilth_calibrate/csv.hpp"
+#include "verbs.hpp"
+
+namespace tilth::calibration::verbs {
+
+int run_one(Arguments raw) {
+  // --set repeats, which cli::Arguments does not allow: take the --set pairs out first.
+  std::vector<std::string> rest;
+  campaign::Settings settings;
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    if (raw[i] == "--set" && i + 1 < raw.size()) {
+      const auto& kv = raw[++i];
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos) throw cli::UsageError(fmt::format("run-one: --set '{}' is not key=value", kv));
+      settings.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    } else {
+      rest.push_back(raw[i]);
+    }
+  }
+  const cli::Arguments args("run-one", rest,
+                            {{"experiment", true, "repose-funnel, rod-drop or slope-friction (required)"},
+                             {"seed", true, "random seed (default 1)"},
+                             {"out", true, "observable file to write (required)"},
+                             {"quiet", false, "no progress line"}});
+  if (args.help_requested()) {
+    fmt::print("usage: tilth-calibrate run-one --experiment NAME --seed S [--set key=value]... --out FILE\n{}", args.option_help());
+    return 0;
+  }
+  const std::filesystem::path out = args.required("out");
+  const std::string text = campaign::run_in_process(args.required("experiment"), settings, args.seed("seed", 1), !args.flag("quiet"));
+  // Written beside and renamed: the file is either complete or absent.
+  const auto partial = out.string() + ".partial";
+  write_text_file(partial, text);
+  std::filesystem::rename(partial, out);
+  return 0;
+}
+
+int run(Arguments raw) {
+  const cli::Arguments args("run", raw,
+                            {{"out", true, "output directory: report, figures, tables, the run store (required)"},
+                             {"jobs", true, "simulations at once on this machine (default: the number of cores)"},
+                             {"resume", false, "continue a campaign in DIR (runs in flight when it stopped are redone)"},
+                             {"stop-after", true, "screening, steepest, box-behnken or optimum"},
+                             {"full", false, "without a campaign file: the paper's campaign at paper scale (paper_full.yaml)"},
+                             {"quiet", false, "no progress display"}});
+  if (args.help_requested()) {
+    fmt::print("usage: tilth-calibrate run [CAMPAIGN.yaml] --out DIR [--jobs N] [--resume]\n{}", args.option_help());
+    return 0;
+  }
+  if (args.positional().size() > 1) throw cli::UsageError("run: at most one campaign file");
+  const std::filesystem::path out = args.required("out");
+  campaign::DriverOptions options;
+  options.out = out;
+  options.stop_after = args.value("stop-after").value_or("");
+  if (!options.stop_after.empty() && options.stop_after != "screening" && options.stop_after != "steepest" &&
+      options.stop_after != "box-behnken" && options.stop_after != "optimum")
+    throw cli::UsageError(fmt::format("run: --stop-after must be screening, steepest, box-behnken or optimum, not '{}'", options.stop_after));
+
+  campaign::MpiSession mpi;
+  if (mpi.worker()) return mpi.serve();  // ranks > 0 run simulations until rank 0 is done
+
+  const auto store_file = out / "runs.sqlite";
+  if (std::filesystem::exists(store_file) && !args.flag("resume"))
+    fmt::print(stderr, "{} exists: its finished runs are reused (use --resume to say so and silence this)\n", store_file.string());
+  std::filesystem::create_directories(out);
+  const std::filesystem::path file = args.positional().empty()
+                                         ? campaign::write_embedded_campaign(out / "campaign", args.flag("full"))
+                                         : std::filesystem::path(args.positional()[0]);
+  const campaign::Campaign c = campaign::load_campaign(file);  // every check before any simulation
+
+  campaign::RunStore store(store_file);
+  const int interrupted = store.requeue_interrupted();
+  campaign::ProgressDisplay display(args.flag("quiet"));
+  if (interrupted > 0) display.message(fmt::format("{} run(s) were in flight when the campaign stopped; they are redone", interrupted));
+  const int jobs = args.integer("jobs", static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), 1, 4096);
+  std::unique_ptr<campaign::Executor> executor = mpi.ranks() > 1 ? mpi.executor()
+                                                                 : std::make_unique<campaign::ProcessExecutor>(jobs, out / "scratch");
+  display.message(fmt::format("campaign {} ({}): {}", c.name, file.string(), executor->describe()));
+  campaign::Runner runner(store, *executor, display);
+  const auto start = std::chrono::steady_clock::now();
+  const auto report = campaign::run_campaign(c, runner, display, options);
+  mpi.finish();
+  // Timings live beside the report, not in it: the report is the same however the runs went.
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& r : store.all())
+    rows.push_back({r.stage, r.label, r.experiment, std::to_string(r.seed), r.scene_hash, campaign::status_name(r.status),
+                    std::to_string(r.attempts), format_number(r.wall_seconds)});
+  write_csv(out / "runs.csv", {"stage", "label", "experiment", "seed", "scene_hash", "status", "attempts", "wall_seconds"}, rows);
+  display.message(fmt::format("done in {:.1f} s: {} simulated, {} from the store; {}",
+                              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), runner.simulated(),
+                              runner.reused(), report.string()));
+  return 0;
+}
+
+}  // namespace tilth::calibration::verbs

@@ -1,0 +1,255 @@
+// SPDX-License-Identifier: MIT
+// The DEM calibration campaign (tilth-calibrate run): a tiny campaign end to end, its reuse
+// of stored runs, SIGKILL mid-campaign then --resume, bad-input messages, and a two-rank MPI
+// run. The tiny campaign (tests/calibration/data/tiny_campaign.yaml) is about 34 funnel runs
+// of 300 spheres; its uninterrupted report is the reference the other suites compare with.
+
+#include <doctest/doctest.h>
+#include <fmt/format.h>
+#include <signal.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "test_support.hpp"
+#include "tilth_calibrate/csv.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using tilth::calibration::read_text_file;
+
+const fs::path tiny_campaign = fs::path(TILTH_CAMPAIGN_TEST_DATA) / "tiny_campaign.yaml";
+const fs::path work = TILTH_CAMPAIGN_TEST_WORK;
+
+struct Result {
+  int status = -1;
+  std::string err;
+};
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+Result run_command(const std::string& prefix, const std::vector<std::string>& args, const fs::path& log) {
+  std::string command = prefix + quote(TILTH_CALIBRATE_EXE);
+  for (const auto& a : args) command += " " + quote(a);
+  command += " >/dev/null 2>" + quote(log.string());
+  const int raw = std::system(command.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_text_file(log)};
+}
+
+Result calibrate(const std::vector<std::string>& args, const fs::path& log) { return run_command("", args, log); }
+
+// The run store, read directly: run key -> (status, attempts).
+std::map<std::string, std::pair<std::string, int>> stored_runs(const fs::path& store) {
+  std::map<std::string, std::pair<std::string, int>> runs;
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(store.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    sqlite3_close(db);
+    return runs;
+  }
+  sqlite3_busy_timeout(db, 5000);
+  sqlite3_stmt* s = nullptr;
+  if (sqlite3_prepare_v2(db, "SELECT run_key, status, attempts FROM runs", -1, &s, nullptr) == SQLITE_OK)
+    while (sqlite3_step(s) == SQLITE_ROW)
+      runs[reinterpret_cast<const char*>(sqlite3_column_text(s, 0))] = {reinterpret_cast<const char*>(sqlite3_column_text(s, 1)),
+                                                                        sqlite3_column_int(s, 2)};
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return runs;
+}
+
+int count_status(const std::map<std::string, std::pair<std::string, int>>& runs, const std::string& status) {
+  int n = 0;
+  for (const auto& [key, r] : runs) n += r.first == status;
+  return n;
+}
+
+// The uninterrupted tiny campaign, run once per build of the program and shared by the suites.
+fs::path reference() {
+  const fs::path dir = work / "reference";
+  const bool fresh = fs::exists(dir / "report.md") && fs::exists(dir / "runs.sqlite") &&
+                     fs::last_write_time(dir / "report.md") > fs::last_write_time(TILTH_CALIBRATE_EXE);
+  if (!fresh) {
+    fs::remove_all(dir);
+    fs::create_directories(work);
+    const Result r = calibrate({"run", tiny_campaign.string(), "--out", dir.string(), "--jobs", "2", "--quiet"}, work / "reference.log");
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+  }
+  return dir;
+}
+
+void check_same_report(const fs::path& a, const fs::path& b) {
+  CHECK(read_text_file(a / "report.md") == read_text_file(b / "report.md"));
+  CHECK(read_text_file(a / "report.html") == read_text_file(b / "report.html"));
+  for (const char* table : {"screening.csv", "steepest.csv", "box_behnken.csv", "calibrated.csv", "verification.csv"})
+    CHECK_MESSAGE(read_text_file(a / "tables" / table) == read_text_file(b / "tables" / table), table);
+}
+
+// A campaign file from the tiny one with one line replaced, written next to the data so its
+// relative measurement path still resolves.
+fs::path variant(const std::string& name, const std::string& from, const std::string& to) {
+  std::string text = read_text_file(tiny_campaign);
+  const auto at = text.find(from);
+  REQUIRE_MESSAGE(at != std::string::npos, from);
+  text.replace(at, from.size(), to);
+  const fs::path file = work / "inputs" / (name + ".yaml");
+  fs::create_directories(file.parent_path());
+  // The measurement path in the tiny campaign is relative to tests/calibration/data.
+  const std::string rel = "../../../examples/calibration/campaigns/paper_measurements.yaml";
+  if (const auto m = text.find(rel); m != std::string::npos)
+    text.replace(m, rel.size(), (fs::path(TILTH_CAMPAIGN_TEST_DATA) / rel).lexically_normal().string());
+  tilth::calibration::write_text_file(file, text);
+  return file;
+}
+
+}  // namespace
+
+TEST_SUITE("campaign") {
+  TEST_CASE("a tiny campaign runs end to end and writes the report") {
+    const fs::path dir = reference();
+    const std::string md = read_text_file(dir / "report.md");
+    for (const char* section : {"1. Plackett–Burman screening", "ANOVA of the first-order model", "Pure error", "2. Steepest ascent",
+                                "3. Response surface", "4. Calibrated parameters", "5. Verification"})
+      CHECK_MESSAGE(md.find(section) != std::string::npos, section);
+    CHECK(fs::exists(dir / "report.html"));
+    // 14 screening + 3 path + 15 Box-Behnken + 2 verification runs, all done once.
+    const auto runs = stored_runs(dir / "runs.sqlite");
+    CHECK(runs.size() == 34);
+    CHECK(count_status(runs, "done") == 34);
+    for (const auto& [key, r] : runs) CHECK_MESSAGE(r.second == 1, key);
+    // Centre replicates with their own seeds: the pure-error line has a non-zero sum of squares.
+    const std::regex pure_error(R"(\| Pure error \| ([0-9.e+-]+) \|)");
+    std::smatch m;
+    REQUIRE(std::regex_search(md, m, pure_error));
+    CHECK(std::stod(m[1].str()) > 0.0);
+  }
+
+  TEST_CASE("running the same campaign again reuses every stored run") {
+    const fs::path dir = reference();
+    const fs::path again = work / "again";
+    fs::remove_all(again);
+    fs::create_directories(again);
+    fs::copy_file(dir / "runs.sqlite", again / "runs.sqlite");
+    const Result r = calibrate({"run", tiny_campaign.string(), "--out", again.string(), "--resume"}, work / "again.log");
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    CHECK_MESSAGE(r.err.find("0 simulated, 34 from the store") != std::string::npos, r.err);
+    check_same_report(dir, again);
+  }
+
+  TEST_CASE("bad inputs stop before any simulation, naming the file and key") {
+    struct Case {
+      const char* name;
+      std::string from, to, expected_key, expected_text;
+    };
+    const std::vector<Case> cases = {
+        {"unknown_experiment", "target: {experiment: repose-funnel", "target: {experiment: repose-funel", "target.experiment",
+         "repose-funel"},
+        {"out_of_range", "{symbol: E, parameter: steel_friction, low: 0.3, high: 0.9}",
+         "{symbol: E, parameter: steel_friction, low: 0.3, high: 7}", "factors[1].high", "steel_friction"},
+        {"no_sd", "observable: repose_angle, sd: 1.0}", "observable: repose_angle}", "target.sd", "no sd"},
+        {"missing_measurements", "measurements: ../../../examples/calibration/campaigns/paper_measurements.yaml",
+         "measurements: nowhere/measured.yaml", "measurements", "not found"},
+        {"unknown_verification", "- {experiment: rod-drop, observable: insertion_depth}",
+         "- {experiment: rod-drop, observable: insertion_speed}", "verification[1].observable", "insertion_speed"},
+    };
+    for (const auto& c : cases) {
+      CAPTURE(c.name);
+      const fs::path file = variant(c.name, c.from, c.to);
+      const fs::path out = work / "bad" / c.name;
+      fs::remove_all(out);
+      const Result r = calibrate({"run", file.string(), "--out", out.string(), "--quiet"}, work / (std::string(c.name) + ".log"));
+      CHECK(r.status == 1);
+      CHECK_MESSAGE(r.err.find(file.string() + ":") != std::string::npos, r.err);
+      CHECK_MESSAGE(r.err.find(c.expected_key + ":") != std::string::npos, r.err);
+      CHECK_MESSAGE(r.err.find(c.expected_text) != std::string::npos, r.err);
+      CHECK_FALSE(fs::exists(out / "runs.sqlite"));  // nothing was simulated or even queued
+    }
+  }
+}
+
+TEST_SUITE("resume") {
+  TEST_CASE("SIGKILL mid-campaign, then --resume: same report, no finished run repeated") {
+    const fs::path ref = reference();
+    const fs::path dir = work / "killed";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const pid_t pid = fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+      const std::string exe = TILTH_CALIBRATE_EXE, campaign = tiny_campaign.string(), out = dir.string();
+      execl(exe.c_str(), exe.c_str(), "run", campaign.c_str(), "--out", out.c_str(), "--jobs", "2", "--quiet", nullptr);
+      _exit(127);
+    }
+    // Kill it in the middle of the screening stage, with runs in flight.
+    std::map<std::string, std::pair<std::string, int>> before;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (std::chrono::steady_clock::now() < deadline) {
+      before = stored_runs(dir / "runs.sqlite");
+      if (count_status(before, "done") >= 6) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    CHECK(WIFSIGNALED(status));
+    before = stored_runs(dir / "runs.sqlite");  // the state at the kill
+    REQUIRE(count_status(before, "done") >= 6);
+    REQUIRE(count_status(before, "done") < 34);
+
+    const Result r = calibrate({"run", tiny_campaign.string(), "--out", dir.string(), "--jobs", "2", "--resume"}, work / "resume.log");
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    const auto after = stored_runs(dir / "runs.sqlite");
+    CHECK(after.size() == 34);
+    CHECK(count_status(after, "done") == 34);
+    for (const auto& [key, state] : before) {
+      CAPTURE(key);
+      REQUIRE(after.count(key) == 1);
+      // Finished before the kill: never run again. In flight at the kill: redone once more.
+      if (state.first == "done") CHECK(after.at(key).second == state.second);
+      if (state.first == "running") CHECK(after.at(key).second == state.second + 1);
+    }
+    check_same_report(ref, dir);
+  }
+}
+
+TEST_SUITE("mpi") {
+  TEST_CASE("two MPI ranks: rank 0 owns the store, rank 1 runs the simulations") {
+#ifndef TILTH_CALIBRATION_HAVE_MPI
+    MESSAGE("tilth-calibrate was built without MPI; nothing to test");
+#else
+    const fs::path ref = reference();
+    const fs::path dir = work / "mpi";
+    fs::remove_all(dir);
+    const Result r = run_command(std::string(TILTH_MPIEXEC) + " --allow-run-as-root --oversubscribe -np 2 ",
+                                 {"run", tiny_campaign.string(), "--out", dir.string(), "--stop-after", "screening"},
+                                 work / "mpi.log");
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    CHECK_MESSAGE(r.err.find("MPI: rank 0 and 1 worker rank(s)") != std::string::npos, r.err);
+    const auto runs = stored_runs(dir / "runs.sqlite");
+    CHECK(runs.size() == 14);
+    CHECK(count_status(runs, "done") == 14);
+    // The same scenes and seeds as the single-machine reference, with the same observables.
+    CHECK(read_text_file(dir / "tables" / "screening.csv") == read_text_file(ref / "tables" / "screening.csv"));
+    // A second MPI run of the same campaign simulates nothing.
+    const Result again = run_command(std::string(TILTH_MPIEXEC) + " --allow-run-as-root --oversubscribe -np 2 ",
+                                     {"run", tiny_campaign.string(), "--out", dir.string(), "--stop-after", "screening", "--resume"},
+                                     work / "mpi-again.log");
+    REQUIRE_MESSAGE(again.status == 0, again.err);
+    CHECK_MESSAGE(again.err.find("0 simulated, 14 from the store") != std::string::npos, again.err);
+#endif
+  }
+}

@@ -1,0 +1,182 @@
+// SPDX-License-Identifier: MIT
+// The three virtual experiments run end to end at small sizes and give physical observables;
+// the same seed gives the same observables; the command line writes the observable file.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "support/contact_probe.hpp"
+#include "tilth/experiments/experiments.hpp"
+
+namespace ex = tilth::experiments;
+
+namespace {
+
+ex::RunOptions quiet() {
+  ex::RunOptions options;
+  options.plugins = tilth::testing::build_tree_plugins();
+  return options;
+}
+
+double value_of(const ex::ExperimentResult& result, const std::string& name) {
+  const ex::Observable* o = result.record.find(name);
+  REQUIRE_MESSAGE(o != nullptr, "missing observable " << name);
+  return o->estimate.value;
+}
+
+std::string file_text(const ex::ExperimentResult& result) {
+  ex::ObservableFile file;
+  file.records.push_back(result.record);
+  return ex::format_observable_file(file);
+}
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+TEST_SUITE("experiments") {
+  TEST_CASE("repose-funnel: a small pile has a plausible angle and every observable") {
+    // 800 spheres from a low outlet, created fast: a small pile in about 0.8 s simulated. (From
+    // the default 100 mm outlet a few hundred spheres bounce and roll into a carpet one or two
+    // spheres deep rather than a pile; that is a condition of its own.)
+    const auto out = std::filesystem::path(TILTH_TEST_BINARY_DIR) / "experiments_funnel";
+    std::filesystem::remove_all(out);
+    ex::RunOptions options = quiet();
+    options.output_directory = out;
+    const auto result = ex::run_experiment(
+        "repose-funnel", ex::ParameterSet().set("particles", 800.0).set("outlet_height", 0.03).set("generation_rate", 20000.0), 1, options);
+    INFO(file_text(result));
+    CHECK(result.record.run->stop_reason == "at_rest");
+    const double angle = value_of(result, "repose_angle");
+    CHECK(angle > 15.0);
+    CHECK(angle < 60.0);
+    for (const char* name : {"repose_angle_left", "repose_angle_right", "repose_angle_sectors_sd", "pile_height", "pile_base_radius",
+                             "bulk_density", "discharge_time", "flank_curvature", "apex_rounding", "toe_runout", "asymmetry"})
+      CHECK_MESSAGE(result.record.find(name) != nullptr, name);
+    // Left and right are two measurements of one angle: the mean's sd is their spread.
+    CHECK(result.record.find("repose_angle")->estimate.n == 2);
+    CHECK(std::isfinite(result.record.find("repose_angle")->estimate.sd));
+    CHECK(value_of(result, "pile_height") > 6 * 1.5e-3);       // a pile, not a carpet
+    CHECK(value_of(result, "pile_height") < 0.03);             // below the outlet
+    CHECK(value_of(result, "bulk_density") > 0.4 * 2610.0);    // loose to dense random packing
+    CHECK(value_of(result, "bulk_density") < 0.7 * 2610.0);
+    CHECK(value_of(result, "discharge_time") > 800.0 / 20000.0);  // no sooner than the last sphere was made
+    CHECK(std::filesystem::file_size(out / "silhouette.png") > 0);
+    CHECK(std::filesystem::file_size(out / "profile_fit.png") > 0);
+    CHECK(result.record.model->seed == 1);
+    CHECK(std::get<double>(*result.record.condition("particles")) == 800.0);
+  }
+
+  TEST_CASE("rod-drop: the rod stops inside the bed; the same seed gives the same observables") {
+    const ex::ParameterSet small = ex::ParameterSet().set("scale", 0.1);
+    const auto parameters = ex::resolve_parameters("rod-drop", small);
+    const double bed = parameters.number("bed_depth");
+    const auto first = ex::run_experiment(parameters, 7, quiet());
+    INFO(file_text(first));
+    const double depth = value_of(first, "insertion_depth");
+    CHECK(depth > 0.0);
+    CHECK(depth < bed);
+    CHECK(value_of(first, "peak_deceleration") > 9.81);  // it was stopped harder than gravity pulls
+    CHECK(value_of(first, "time_to_rest") > 0.0);
+    CHECK(value_of(first, "time_to_rest") < 0.5);
+    // Released near the surface at the speed of a 150 mm fall; the first sphere it meets lies a
+    // little above or below the mean surface, so the speed there differs a little.
+    CHECK(value_of(first, "impact_speed") == doctest::Approx(std::sqrt(2.0 * 9.81 * 0.15)).epsilon(0.01));
+    CHECK(value_of(first, "bed_surface_height") == doctest::Approx(bed).epsilon(0.08));
+    CHECK(value_of(first, "bed_packing_fraction") > 0.45);
+    CHECK(value_of(first, "bed_packing_fraction") < 0.66);
+
+    const auto again = ex::run_experiment(parameters, 7, quiet());
+    CHECK(file_text(again) == file_text(first));
+    const auto other = ex::run_experiment(parameters, 8, quiet());
+    CHECK(value_of(other, "bed_packing_fraction") != value_of(first, "bed_packing_fraction"));
+    CHECK(other.record.model->scene_hash == first.record.model->scene_hash);
+
+    const ex::ObservableRecord combined = ex::combine_repeats({first, other});
+    CHECK(combined.model->repeats == 2);
+    CHECK(combined.find("insertion_depth")->estimate.n == 2);
+    CHECK(combined.find("insertion_depth")->estimate.value == doctest::Approx(0.5 * (depth + value_of(other, "insertion_depth"))));
+  }
+
+  TEST_CASE("slope-friction: with rolling at the base held, the lump slides at atan(mu)") {
+    // Rolling friction soil-65Mn at least the sliding friction, so that the plate's friction
+    // cannot roll the lump's base spheres: the lump slides as a block. Tilting from 15 deg at
+    // 5 deg/s keeps the run short; a rigid block passes 1 mm/s about 0.23 deg past its limit
+    // at this rate (the run's note), so the angle may lie a little above atan(0.4) and, as the
+    // lump creeps before it slides, a little below.
+    const auto out = std::filesystem::path(TILTH_TEST_BINARY_DIR) / "experiments_slope";
+    ex::RunOptions options = quiet();
+    options.output_directory = out;
+    const auto result = ex::run_experiment("slope-friction",
+                                           ex::ParameterSet()
+                                               .set("steel_friction", 0.40)
+                                               .set("steel_rolling_friction", 0.40)
+                                               .set("surface_energy", 0.2)
+                                               .set("initial_angle", 15.0)
+                                               .set("tilt_rate", 5.0),
+                                           1, options);
+    INFO(file_text(result));
+    const double limit = std::atan(0.40) * 180.0 / std::numbers::pi;  // 21.80 deg
+    CHECK(value_of(result, "sliding_angle") == doctest::Approx(limit).epsilon(1.5 / limit));
+    CHECK(value_of(result, "static_friction") == doctest::Approx(std::tan(value_of(result, "sliding_angle") * std::numbers::pi / 180.0)));
+    CHECK(std::filesystem::file_size(out / "slope_trace.csv") > 0);
+  }
+
+  TEST_CASE("slope-friction: a lump that never slides is reported") {
+    CHECK_THROWS_WITH_AS(ex::run_experiment("slope-friction",
+                                            ex::ParameterSet()
+                                                .set("lump_particles", 30.0)
+                                                .set("steel_friction", 0.9)
+                                                .set("steel_rolling_friction", 0.9)
+                                                .set("initial_angle", 20.0)
+                                                .set("max_angle", 22.0)
+                                                .set("tilt_rate", 20.0),
+                                            1, quiet()),
+                         doctest::Contains("did not slide before the plate reached max_angle = 22 deg"), tilth::Error);
+  }
+
+  TEST_CASE("bad parameters fail before anything runs") {
+    CHECK_THROWS_WITH_AS(ex::run_experiment("repose-funnel", ex::ParameterSet().set("surface_energi", 0.4), 1, quiet()),
+                         doctest::Contains("did you mean 'surface_energy'"), ex::ParameterError);
+    CHECK_THROWS_WITH_AS(ex::run_experiment("rod-drop", ex::ParameterSet().set("drop_height", -0.1), 1, quiet()),
+                         doctest::Contains("valid: 0 < drop_height <= 5 m"), ex::ParameterError);
+    ex::RunOptions frames_nowhere = quiet();
+    frames_nowhere.frame_interval = 0.01;
+    CHECK_THROWS_WITH_AS(ex::run_experiment("rod-drop", {}, 1, frames_nowhere), doctest::Contains("need an output directory"), tilth::Error);
+  }
+
+  TEST_CASE("tilth experiment writes observables.yaml and run.yaml, and names a bad key") {
+    const auto tilth_cli = std::filesystem::path(TILTH_TEST_BINARY_DIR).parent_path() / "bin" / "tilth";
+    REQUIRE(std::filesystem::exists(tilth_cli));
+    const auto out = std::filesystem::path(TILTH_TEST_BINARY_DIR) / "experiments_cli";
+    std::filesystem::remove_all(out);
+    const std::string log = (out.parent_path() / "experiments_cli.log").string();
+    const auto run = [&](const std::string& args) {
+      return std::system((tilth_cli.string() + " experiment " + args + " > " + log + " 2>&1").c_str());
+    };
+    CHECK(run("rod-drop --set scale=0.05 --set container_diameter=0.025 --seed 3 --quiet --out " + out.string()) == 0);
+    const auto file = ex::read_observable_file(out / "observables.yaml");
+    REQUIRE(file.records.size() == 1);
+    CHECK(file.source == "simulation");
+    CHECK(file.records[0].model->seed == 3);
+    CHECK(file.records[0].find("insertion_depth") != nullptr);
+    CHECK(read_text(out / "run.yaml").find("wall_time_s") != std::string::npos);
+
+    CHECK(run("rod-drop --set bed_deph=0.03 --out " + out.string()) != 0);
+    CHECK(read_text(log).find("unknown parameter 'bed_deph' (did you mean 'bed_depth'?)") != std::string::npos);
+    CHECK(run("rod-drop --set container_diameter=0 --out " + out.string()) != 0);
+    CHECK(read_text(log).find("valid: 0 < container_diameter <= 2 m") != std::string::npos);
+    CHECK(run("rod-drop --help") == 0);
+    CHECK(read_text(log).find("drop_height") != std::string::npos);
+  }
+}
