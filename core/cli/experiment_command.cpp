@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "arguments.hpp"
 #include "tilth/error.hpp"
 #include "tilth/experiments/experiments.hpp"
 #include "tilth/experiments/observable_file.hpp"
@@ -40,17 +41,7 @@ constexpr const char* experiment_usage = R"(usage:
     --quiet           no progress line
 )";
 
-std::uint64_t whole_number(const std::string& option, const std::string& text) {
-  std::size_t used = 0;
-  unsigned long long value = 0;
-  try {
-    value = std::stoull(text, &used);
-  } catch (...) {
-    used = 0;
-  }
-  if (text.empty() || text[0] == '-' || used != text.size()) throw tilth::Error(fmt::format("{} expects a whole number, got '{}'", option, text));
-  return value;
-}
+using tilth::cli::whole_number;
 
 double positive_number(const std::string& option, const std::string& text) {
   std::size_t used = 0;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "arguments.hpp"
 #include "tilth/error.hpp"
 #include "tilth/scene.hpp"
 
@@ -35,17 +36,6 @@ int usage_error(const std::string& message) {
   return 2;
 }
 
-std::uint64_t parse_count(const std::string& option, const std::string& text) {
-  std::size_t used = 0;
-  unsigned long long value = 0;
-  try {
-    value = std::stoull(text, &used);
-  } catch (...) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || text[0] == '-') throw tilth::Error(fmt::format("{} expects a whole number, got '{}'", option, text));
-  return value;
-}
 
 int run_command(const std::vector<std::string>& args) {
   std::string scene_file;
@@ -59,8 +49,8 @@ int run_command(const std::vector<std::string>& args) {
     };
     if (arg == "--out") out = value();
     else if (arg == "--set") options.set.push_back(value());
-    else if (arg == "--threads") options.threads = static_cast<int>(parse_count(arg, value()));
-    else if (arg == "--seed") options.seed = parse_count(arg, value());
+    else if (arg == "--threads") options.threads = static_cast<int>(tilth::cli::whole_number(arg, value()));
+    else if (arg == "--seed") options.seed = tilth::cli::whole_number(arg, value());
     else if (!arg.empty() && arg[0] == '-') return usage_error(fmt::format("unknown option '{}'", arg));
     else if (scene_file.empty()) scene_file = arg;
     else return usage_error(fmt::format("unexpected argument '{}'", arg));

@@ -78,6 +78,12 @@ std::string ParameterSpec::valid_range() const {
                      upper ? fmt::format(" {} {}", maximum_exclusive ? "<" : "<=", format_number(maximum)) : "", u);
 }
 
+ParameterSpec positive_parameter(std::string key, std::string unit, double default_value, double maximum, std::string description) {
+  ParameterSpec spec = number_parameter(std::move(key), std::move(unit), default_value, 0.0, maximum, std::move(description));
+  spec.minimum_exclusive = true;
+  return spec;
+}
+
 ParameterSpec number_parameter(std::string key, std::string unit, double default_value, double minimum, double maximum,
                                std::string description) {
   ParameterSpec spec;

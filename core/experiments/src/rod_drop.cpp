@@ -46,21 +46,15 @@ constexpr double pour_packing = 0.64;
 // easily below about 0.3).
 constexpr double cloud_packing = 0.2;
 
-ParameterSpec positive(std::string key, std::string unit, double default_value, double maximum, std::string description) {
-  ParameterSpec spec = number_parameter(std::move(key), std::move(unit), default_value, 0.0, maximum, std::move(description));
-  spec.minimum_exclusive = true;
-  return spec;
-}
-
 std::vector<ParameterSpec> rod_parameters() {
   auto specs = soil_model_parameters();
-  ParameterSpec drop = positive("drop_height", "m", 0.15, 5.0, "height of the rod's tip above the bed surface at release");
+  ParameterSpec drop = positive_parameter("drop_height", "m", 0.15, 5.0, "height of the rod's tip above the bed surface at release");
   drop.condition = true;
   specs.push_back(drop);
-  ParameterSpec diameter = positive("container_diameter", "m", 0.0, 2.0, "inner diameter of the cylindrical container");
+  ParameterSpec diameter = positive_parameter("container_diameter", "m", 0.0, 2.0, "inner diameter of the cylindrical container");
   diameter.derived_default = "0.06 x scale^(1/3)";
   specs.push_back(diameter);
-  ParameterSpec depth = positive("bed_depth", "m", 0.0, 2.0, "depth of the struck-off soil bed");
+  ParameterSpec depth = positive_parameter("bed_depth", "m", 0.0, 2.0, "depth of the struck-off soil bed");
   depth.derived_default = "0.05 x scale^(1/3)";
   specs.push_back(depth);
   specs.push_back(choice_parameter("container_material", "glass", {"glass", "65mn"},
@@ -75,19 +69,19 @@ std::vector<ParameterSpec> rod_parameters() {
   ParameterSpec mu_r = number_parameter("container_rolling_friction", "1", 0.0, 0.0, 1.0, "soil-container rolling friction");
   mu_r.derived_default = "steel_rolling_friction";
   specs.push_back(mu_r);
-  specs.push_back(positive("rod_diameter", "m", 0.003, 0.2, "rod diameter (Section 4.8: 3 mm)"));
-  specs.push_back(positive("rod_length", "m", 0.100, 2.0, "rod length (Section 4.8: 100 mm)"));
-  specs.push_back(positive("rod_density", "kg/m^3", 7865.0, 1e5, "rod density (65Mn; mass 5.56 g at the defaults)"));
+  specs.push_back(positive_parameter("rod_diameter", "m", 0.003, 0.2, "rod diameter (Section 4.8: 3 mm)"));
+  specs.push_back(positive_parameter("rod_length", "m", 0.100, 2.0, "rod length (Section 4.8: 100 mm)"));
+  specs.push_back(positive_parameter("rod_density", "kg/m^3", 7865.0, 1e5, "rod density (65Mn; mass 5.56 g at the defaults)"));
   specs.push_back(choice_parameter("rod_motion", "vertical", {"vertical", "free"}, "vertical translation only, or a free 6-DOF rigid body"));
   specs.push_back(choice_parameter("release", "near_surface", {"near_surface", "full_height"},
                                    "start just above the bed at the impact speed, or simulate the whole fall"));
-  specs.push_back(positive("bed_rest_speed", "m/s", 0.01, 10.0, "bed settled: the fastest sphere slower than this"));
-  specs.push_back(positive("max_settle_time", "s", 3.0, 100.0, "limit of each settling phase (simulated)"));
-  specs.push_back(positive("rod_rest_speed", "m/s", 0.005, 10.0, "rod at rest: slower than this ..."));
-  specs.push_back(positive("rest_hold", "s", 0.01, 10.0, "... for this long"));
-  specs.push_back(positive("max_drop_time", "s", 1.0, 100.0, "limit of the drop phase (simulated)"));
-  specs.push_back(positive("deceleration_window", "s", 5e-4, 1.0, "averaging window of the peak deceleration"));
-  specs.push_back(positive("surface_radius", "m", 0.01, 1.0, "the surface height is measured within this distance of the axis"));
+  specs.push_back(positive_parameter("bed_rest_speed", "m/s", 0.01, 10.0, "bed settled: the fastest sphere slower than this"));
+  specs.push_back(positive_parameter("max_settle_time", "s", 3.0, 100.0, "limit of each settling phase (simulated)"));
+  specs.push_back(positive_parameter("rod_rest_speed", "m/s", 0.005, 10.0, "rod at rest: slower than this ..."));
+  specs.push_back(positive_parameter("rest_hold", "s", 0.01, 10.0, "... for this long"));
+  specs.push_back(positive_parameter("max_drop_time", "s", 1.0, 100.0, "limit of the drop phase (simulated)"));
+  specs.push_back(positive_parameter("deceleration_window", "s", 5e-4, 1.0, "averaging window of the peak deceleration"));
+  specs.push_back(positive_parameter("surface_radius", "m", 0.01, 1.0, "the surface height is measured within this distance of the axis"));
   return specs;
 }
 

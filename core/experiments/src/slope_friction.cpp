@@ -49,33 +49,27 @@ constexpr double paper_lump = 200.0;        // spheres in the lump at scale 1
 constexpr double paper_lump_diameter = 0.018;
 constexpr double cloud_packing = 0.25;  // solid fraction of the cloud the lump is poured from
 
-ParameterSpec positive(std::string key, std::string unit, double default_value, double maximum, std::string description) {
-  ParameterSpec spec = number_parameter(std::move(key), std::move(unit), default_value, 0.0, maximum, std::move(description));
-  spec.minimum_exclusive = true;
-  return spec;
-}
-
 std::vector<ParameterSpec> slope_parameters() {
   auto specs = soil_model_parameters();
-  ParameterSpec rate = positive("tilt_rate", "deg/s", 0.5, 90.0, "tilting rate of the plate (paper: gradual; 0.5 deg/s)");
+  ParameterSpec rate = positive_parameter("tilt_rate", "deg/s", 0.5, 90.0, "tilting rate of the plate (paper: gradual; 0.5 deg/s)");
   rate.condition = true;
   specs.push_back(rate);
   ParameterSpec initial = number_parameter("initial_angle", "deg", 0.0, 0.0, 80.0, "plate angle while the lump settles, where tilting starts");
   specs.push_back(initial);
-  specs.push_back(positive("max_angle", "deg", 60.0, 89.0, "give up when the plate passes this angle"));
+  specs.push_back(positive_parameter("max_angle", "deg", 60.0, 89.0, "give up when the plate passes this angle"));
   ParameterSpec count = integer_parameter("lump_particles", 0, 3, 1e5, "spheres in the lump");
   count.derived_default = "round(200 x scale)";
   specs.push_back(count);
-  ParameterSpec diameter = positive("lump_diameter", "m", 0.0, 1.0, "inner diameter of the mould the lump is formed in");
+  ParameterSpec diameter = positive_parameter("lump_diameter", "m", 0.0, 1.0, "inner diameter of the mould the lump is formed in");
   diameter.derived_default = "0.018 x scale^(1/3)";
   specs.push_back(diameter);
-  specs.push_back(positive("plate_length", "m", 0.4, 5.0, "plate length along the slope (Section 2: 400 mm)"));
-  specs.push_back(positive("plate_width", "m", 0.2, 5.0, "plate width across the slope (Section 2: 200 mm)"));
-  specs.push_back(positive("sliding_speed", "m/s", 0.001, 1.0, "sliding: the lump's centre of mass faster than this down the slope"));
-  specs.push_back(positive("settle_speed", "m/s", 0.005, 10.0, "lump settled: the fastest sphere slower than this"));
-  specs.push_back(positive("max_settle_time", "s", 2.0, 100.0, "limit of the settling phase (simulated)"));
-  specs.push_back(positive("sliding_hold", "s", 0.01, 10.0, "sliding counts once the speed stays above sliding_speed this long"));
-  specs.push_back(positive("check_interval", "s", 0.001, 1.0, "simulated time between sliding checks"));
+  specs.push_back(positive_parameter("plate_length", "m", 0.4, 5.0, "plate length along the slope (Section 2: 400 mm)"));
+  specs.push_back(positive_parameter("plate_width", "m", 0.2, 5.0, "plate width across the slope (Section 2: 200 mm)"));
+  specs.push_back(positive_parameter("sliding_speed", "m/s", 0.001, 1.0, "sliding: the lump's centre of mass faster than this down the slope"));
+  specs.push_back(positive_parameter("settle_speed", "m/s", 0.005, 10.0, "lump settled: the fastest sphere slower than this"));
+  specs.push_back(positive_parameter("max_settle_time", "s", 2.0, 100.0, "limit of the settling phase (simulated)"));
+  specs.push_back(positive_parameter("sliding_hold", "s", 0.01, 10.0, "sliding counts once the speed stays above sliding_speed this long"));
+  specs.push_back(positive_parameter("check_interval", "s", 0.001, 1.0, "simulated time between sliding checks"));
   return specs;
 }
 

@@ -21,12 +21,6 @@ ParameterSpec factor(std::string key, std::string symbol, double default_value, 
   return spec;
 }
 
-ParameterSpec positive(std::string key, std::string unit, double default_value, double maximum, std::string description) {
-  ParameterSpec spec = number_parameter(std::move(key), std::move(unit), default_value, 0.0, maximum, std::move(description));
-  spec.minimum_exclusive = true;
-  return spec;
-}
-
 std::string filename_of(const std::string& origin) {
   const auto slash = origin.find_last_of('/');
   return slash == std::string::npos ? origin : origin.substr(slash + 1);
@@ -92,7 +86,7 @@ std::vector<double> number_fractions(const std::vector<SieveClass>& classes) {
 
 std::vector<ParameterSpec> soil_model_parameters() {
   std::vector<ParameterSpec> specs;
-  specs.push_back(positive("scale", "1", 1.0, 100.0, "size of the experiment relative to the paper's (see the experiment)"));
+  specs.push_back(positive_parameter("scale", "1", 1.0, 100.0, "size of the experiment relative to the paper's (see the experiment)"));
   specs.push_back(factor("soil_restitution", "A", 0.522, 0.0, 1.0, "soil-soil restitution coefficient", true));
   specs.push_back(factor("soil_friction", "B", 0.6, 0.0, 5.0, "soil-soil static friction coefficient"));
   specs.push_back(factor("soil_rolling_friction", "C", 0.040, 0.0, 1.0, "soil-soil rolling friction coefficient"));
@@ -102,13 +96,13 @@ std::vector<ParameterSpec> soil_model_parameters() {
   ParameterSpec gamma = number_parameter("surface_energy", "J/m^2", 0.400, 0.0, 20.0, "JKR surface energy of soil (soil-soil contacts)");
   gamma.paper_symbol = "G";
   specs.push_back(gamma);
-  specs.push_back(positive("soil_density", "kg/m^3", 2610.0, 1e5, "soil particle density (Table 3)"));
-  specs.push_back(positive("soil_shear_modulus", "Pa", 1.15e7, 1e12, "soil shear modulus (Table 3)"));
+  specs.push_back(positive_parameter("soil_density", "kg/m^3", 2610.0, 1e5, "soil particle density (Table 3)"));
+  specs.push_back(positive_parameter("soil_shear_modulus", "Pa", 1.15e7, 1e12, "soil shear modulus (Table 3)"));
   ParameterSpec nu = number_parameter("soil_poisson_ratio", "1", 0.41, 0.0, 0.5, "soil Poisson's ratio (Table 3)");
   nu.maximum_exclusive = true;
   specs.push_back(nu);
-  specs.push_back(positive("steel_density", "kg/m^3", 7865.0, 1e5, "65Mn density (Table 3)"));
-  specs.push_back(positive("steel_shear_modulus", "Pa", 7.9e10, 1e12, "65Mn shear modulus (Table 3)"));
+  specs.push_back(positive_parameter("steel_density", "kg/m^3", 7865.0, 1e5, "65Mn density (Table 3)"));
+  specs.push_back(positive_parameter("steel_shear_modulus", "Pa", 7.9e10, 1e12, "65Mn shear modulus (Table 3)"));
   ParameterSpec nu_steel = number_parameter("steel_poisson_ratio", "1", 0.3, 0.0, 0.5, "65Mn Poisson's ratio (Table 3)");
   nu_steel.maximum_exclusive = true;
   specs.push_back(nu_steel);
@@ -118,7 +112,7 @@ std::vector<ParameterSpec> soil_model_parameters() {
   ParameterSpec fraction = number_parameter("rayleigh_fraction", "1", 0.19, 0.0, 0.5, "time step as a fraction of the Rayleigh time");
   fraction.minimum_exclusive = true;
   specs.push_back(fraction);
-  specs.push_back(positive("gravity", "m/s^2", 9.81, 100.0, "gravitational acceleration"));
+  specs.push_back(positive_parameter("gravity", "m/s^2", 9.81, 100.0, "gravitational acceleration"));
   return specs;
 }
 

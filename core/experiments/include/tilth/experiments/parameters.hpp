@@ -128,6 +128,9 @@ class ResolvedParameters {
 // Spec builders for the experiments' tables.
 [[nodiscard]] ParameterSpec number_parameter(std::string key, std::string unit, double default_value, double minimum,
                                              double maximum, std::string description);
+// A number in (0, maximum]: a length, a density, a speed.
+[[nodiscard]] ParameterSpec positive_parameter(std::string key, std::string unit, double default_value, double maximum,
+                                               std::string description);
 [[nodiscard]] ParameterSpec integer_parameter(std::string key, double default_value, double minimum, double maximum,
                                               std::string description);
 [[nodiscard]] ParameterSpec choice_parameter(std::string key, std::string default_choice, std::vector<std::string> choices,
