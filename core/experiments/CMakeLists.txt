@@ -20,7 +20,7 @@ target_include_directories(tilth_experiments PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(tilth_experiments PUBLIC cxx_std_20)
 # stb stays private: no public header includes it, so consumers need neither it nor its flags.
-target_link_libraries(tilth_experiments PUBLIC Tilth::core Eigen3::Eigen PRIVATE fmt::fmt PkgConfig::STB)
+target_link_libraries(tilth_experiments PUBLIC Tilth::core Eigen3::Eigen PRIVATE fmt::fmt yaml-cpp PkgConfig::STB)
 tilth_set_warnings(tilth_experiments)
 
 if(TILTH_INSTALL)

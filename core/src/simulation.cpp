@@ -247,6 +247,8 @@ GeometryId Simulation::add_geometry(GeometryBody body) {
                                 materials_[m].name, materials_[body.material].name));
   }
   geometry_.push_back(std::move(body));
+  // Its contact candidates come with the next neighbour-list rebuild, so force one.
+  impl_->rebuild_needed = true;
   return static_cast<GeometryId>(geometry_.size() - 1);
 }
 

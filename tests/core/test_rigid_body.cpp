@@ -60,3 +60,18 @@ TEST_SUITE("rigid_body") {
     CHECK_THROWS_WITH_AS(world.simulation->add_geometry(rod(world.wall, 0.0)), doctest::Contains("positive mass"), tilth::Error);
   }
 }
+
+TEST_SUITE("rigid_body") {
+  TEST_CASE("a body added during a run takes part in contacts from the next step") {
+    tilth::testing::SoilWorld world({"hertz_mindlin", {}}, 0.5, 0.5, 0.0);
+    auto& sim = *world.simulation;
+    sim.settings().gravity = Vec3(0, 0, -9.81);
+    sim.settings().time_step = 1e-5;
+    sim.add_particle(Vec3(0, 0, 0.01), 1.5e-3, world.soil);
+    for (int k = 0; k < 10; ++k) sim.step();
+    const auto floor = world.add_plane(Vec3::Zero(), Vec3::UnitZ());  // after the first steps
+    for (int k = 0; k < 20000; ++k) sim.step();
+    CHECK(sim.particles().position[0].z() > 0.0);  // caught by the floor, not fallen through
+    CHECK(-sim.geometry()[floor].force.z() == doctest::Approx(sim.particles().mass[0] * 9.81).epsilon(0.05));
+  }
+}
