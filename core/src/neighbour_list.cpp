@@ -7,11 +7,8 @@
 
 namespace tilth {
 
-void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<double>& radius, double extra) {
+void NeighbourList::bin(const std::vector<Vec3>& position, const std::vector<double>& radius, double extra) {
   const std::size_t n = position.size();
-  row_start.assign(n + 1, 0);
-  partner.clear();
-  if (n == 0) return;
   Vec3 lower = position[0], upper = position[0];
   double max_radius = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -28,7 +25,8 @@ void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<d
     for (int d = 0; d < 3; ++d) count[d] = std::max<std::size_t>(1, static_cast<std::size_t>(extent[d] / size) + 1);
     return count;
   };
-  auto dims = cells_for(cell);
+  auto& dims = dims_;
+  dims = cells_for(cell);
   while (static_cast<double>(dims[0]) * static_cast<double>(dims[1]) * static_cast<double>(dims[2]) > 8.0 * static_cast<double>(n) + 64.0) {
     cell *= 1.5;
     dims = cells_for(cell);
@@ -51,7 +49,24 @@ void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<d
   cell_particles_.resize(n);
   std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t k = 0; k < n; ++k) cell_particles_[fill[particle_cell_[k]]++] = static_cast<std::uint32_t>(k);
+}
 
+void NeighbourList::cell_order(const std::vector<Vec3>& position, const std::vector<double>& radius, double extra,
+                               std::vector<std::size_t>& order) {
+  order.resize(position.size());
+  if (position.empty()) return;
+  bin(position, radius, extra);
+  std::copy(cell_particles_.begin(), cell_particles_.end(), order.begin());
+}
+
+void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<double>& radius, double extra,
+                          const std::vector<ParticleId>* id) {
+  const std::size_t n = position.size();
+  row_start.assign(n + 1, 0);
+  partner.clear();
+  if (n == 0) return;
+  bin(position, radius, extra);
+  const auto& dims = dims_;
   std::vector<std::uint32_t> row;
   for (std::size_t i = 0; i < n; ++i) {
     row.clear();
@@ -63,7 +78,7 @@ void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<d
           const std::size_t neighbour_cell = (z * dims[1] + y) * dims[0] + x;
           for (std::uint32_t s = cell_start_[neighbour_cell]; s < cell_start_[neighbour_cell + 1]; ++s) {
             const std::uint32_t j = cell_particles_[s];
-            if (j <= i) continue;
+            if (id != nullptr ? (*id)[j] <= (*id)[i] : j <= i) continue;
             const double reach = radius[i] + radius[j] + extra;
             if ((position[i] - position[j]).squaredNorm() < reach * reach) row.push_back(j);
           }

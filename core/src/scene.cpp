@@ -280,13 +280,14 @@ Scene read_scene(YAML::Node root, const std::string& name, const fs::path& base,
     if (auto step = section->optional("time_step")) settings.time_step = step->as_positive();
     if (auto fraction = section->optional("rayleigh_fraction")) settings.rayleigh_fraction = fraction->as_number(1e-6, 1.0, "in (0, 1]");
     if (auto skin = section->optional("skin")) settings.skin = skin->as_positive();
+    if (auto sort = section->optional("sort_particles")) settings.sort_particles = sort->as_bool();
     if (auto domain = section->optional("domain")) {
       const Vec3 lower = domain->vec3("min"), upper = domain->vec3("max");
       if (((upper - lower).array() <= 0.0).any()) domain->fail("domain max must exceed min in every direction");
       domain->finish("min, max");
       settings.domain = std::pair(lower, upper);
     }
-    section->finish("gravity, time_step, rayleigh_fraction, skin, domain");
+    section->finish("gravity, time_step, rayleigh_fraction, skin, sort_particles, domain");
   }
   if (options.threads) settings.threads = *options.threads;
 

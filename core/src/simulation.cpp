@@ -50,6 +50,10 @@ inline void copy_history(const double* from, std::size_t stride, double* to) {
   for (std::size_t k = 0; k < stride; ++k) to[k] = from[k];
 }
 
+// Contacts a pair batch holds before it is computed: its buffers (about 30 doubles a contact)
+// then stay in the core's cache.
+constexpr std::size_t pair_batch_capacity = 256;
+
 // Buffers of one batch of contacts, reused from step to step so that a warm run allocates
 // nothing; entries are written by index up to `count`.
 struct Batch {
@@ -278,11 +282,17 @@ struct Simulation::Impl {
   std::vector<std::uint32_t> pair_row;          // slot -> particle i of the pair
   std::vector<std::uint32_t> incoming_start;    // CSR over particles j: the slots whose partner is j
   std::vector<std::uint32_t> incoming_slot;
+  std::vector<std::uint32_t> incoming_position;  // slot -> its index k in incoming_slot
   std::vector<double> pair_history;             // [pairs * stride]
   std::vector<std::uint8_t> pair_active;        // 1 while within the model's range
-  std::vector<double> pair_force, pair_torque_i, pair_torque_j;  // [3 pairs], this step
+  // This step's pair forces: on i and its torque by slot, on j and its torque by incoming
+  // index, written there by the force computation so that the gather reads both in order.
+  std::vector<double> pair_force, pair_torque_i;    // [3 pairs], by slot
+  std::vector<double> incoming_force, incoming_torque;  // [3 pairs], by incoming index
   std::vector<Vec3> position_at_build;
   std::vector<ParticleId> id_at_build;  // slot -> id when the list was built
+  std::vector<std::uint32_t> old_slot_of_id;  // rebuild scratch: id -> slot in the old list
+  std::vector<std::size_t> slot_order;       // rebuild scratch: new slot -> old slot
   bool rebuild_needed = true;
 
   // Geometry: candidate particles per body (within reach + skin at the last rebuild), and the
@@ -548,17 +558,11 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
   };
 
   auto rebuild = [&] {
-    // Old contacts by stable ids, to carry their history into the new list.
-    struct Carried {
-      ParticleId a, b;
-      std::size_t offset;
-    };
-    std::vector<Carried> carried;
-    const auto& old_list = impl.neighbours;
-    if (!impl.pair_active.empty())
-      for (std::size_t s = 0; s < old_list.partner.size(); ++s)
-        if (impl.pair_active[s] != 0) carried.push_back({impl.id_at_build[impl.pair_row[s]], impl.id_at_build[old_list.partner[s]], s * stride});
-    std::vector<double> old_history = std::move(impl.pair_history);
+    // The old list, to carry its contacts' history into the new one by the particles' ids.
+    const std::vector<std::uint32_t> old_row_start = std::move(impl.neighbours.row_start);
+    const std::vector<std::uint32_t> old_partner = std::move(impl.neighbours.partner);
+    const std::vector<double> old_history = std::move(impl.pair_history);
+    const std::vector<std::uint8_t> old_active = std::move(impl.pair_active);
 
     // Remove particles that left the domain.
     if (settings_.domain) {
@@ -574,14 +578,20 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     // A sphere larger than any seen so far (added by code) may reach further.
     const double largest = p.radius.empty() ? 0.0 : *std::max_element(p.radius.begin(), p.radius.end());
     if (largest > impl.range_radius) impl.update_ranges(largest);
-    impl.neighbours.build(p.position, p.radius, impl.max_range + impl.skin);
+    if (settings_.sort_particles && p.size() > 1) {
+      // Slots along the cell grid: a particle's partners then lie near it in memory.
+      impl.neighbours.cell_order(p.position, p.radius, impl.max_range + impl.skin, impl.slot_order);
+      if (!std::is_sorted(impl.slot_order.begin(), impl.slot_order.end())) p.permute(impl.slot_order);
+    }
+    impl.neighbours.build(p.position, p.radius, impl.max_range + impl.skin, &p.id);
     const auto& list = impl.neighbours;
     const std::size_t pairs = list.pair_count(), n = p.size();
     impl.pair_history.assign(pairs * stride, 0.0);
     impl.pair_active.assign(pairs, 0);
     impl.pair_force.assign(3 * pairs, 0.0);
     impl.pair_torque_i.assign(3 * pairs, 0.0);
-    impl.pair_torque_j.assign(3 * pairs, 0.0);
+    impl.incoming_force.assign(3 * pairs, 0.0);
+    impl.incoming_torque.assign(3 * pairs, 0.0);
     impl.pair_row.resize(pairs);
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t s = list.row_start[i]; s < list.row_start[i + 1]; ++s) impl.pair_row[s] = static_cast<std::uint32_t>(i);
@@ -594,15 +604,30 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       std::vector<std::uint32_t> fill(impl.incoming_start.begin(), impl.incoming_start.end() - 1);
       for (std::size_t s = 0; s < pairs; ++s) impl.incoming_slot[fill[list.partner[s]]++] = static_cast<std::uint32_t>(s);
     }
-    auto by_ids = [](const Carried& x, const Carried& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); };
-    if (!std::is_sorted(carried.begin(), carried.end(), by_ids)) std::sort(carried.begin(), carried.end(), by_ids);
-    std::size_t next = 0;
-    for (std::size_t s = 0; s < pairs && next < carried.size(); ++s) {
-      const Carried key{p.id[impl.pair_row[s]], p.id[list.partner[s]], 0};
-      while (next < carried.size() && by_ids(carried[next], key)) ++next;
-      if (next < carried.size() && !by_ids(key, carried[next])) {
-        std::copy_n(old_history.data() + carried[next].offset, stride, impl.pair_history.data() + s * stride);
-        impl.pair_active[s] = 1;
+    impl.incoming_position.resize(pairs);
+    for (std::size_t k = 0; k < pairs; ++k) impl.incoming_position[impl.incoming_slot[k]] = static_cast<std::uint32_t>(k);
+    // A new pair (i, j) continues an old contact when both particles were in the old list and
+    // were partners there: in the row of the same (lower-id) particle, as the list orders
+    // pairs by id (rows sorted by partner: a short search in the old row).
+    if (!old_active.empty()) {
+      constexpr auto absent = std::numeric_limits<std::uint32_t>::max();
+      auto& old_slot = impl.old_slot_of_id;
+      old_slot.assign(p.next_id(), absent);
+      for (std::size_t k = 0; k < impl.id_at_build.size(); ++k) old_slot[impl.id_at_build[k]] = static_cast<std::uint32_t>(k);
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t oi = old_slot[p.id[i]];
+        if (oi == absent) continue;
+        for (std::uint32_t s = list.row_start[i]; s < list.row_start[i + 1]; ++s) {
+          const std::uint32_t oj = old_slot[p.id[list.partner[s]]];
+          if (oj == absent) continue;
+          const auto row_begin = old_partner.begin() + old_row_start[oi], row_end = old_partner.begin() + old_row_start[oi + 1];
+          const auto found = std::lower_bound(row_begin, row_end, oj);
+          if (found == row_end || *found != oj) continue;
+          const auto old = static_cast<std::size_t>(found - old_partner.begin());
+          if (old_active[old] == 0) continue;
+          std::copy_n(old_history.data() + old * stride, stride, impl.pair_history.data() + s * stride);
+          impl.pair_active[s] = 1;
+        }
       }
     }
     // Geometry candidates: particles that can touch a body before the next rebuild.
@@ -670,7 +695,28 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     // Each contact is computed on its own, so the result does not depend on the split.
     const auto [first, last] = chunk(pairs, team, t);
     auto& batches = impl.pair_batches[static_cast<std::size_t>(t)];
-    for (auto& batch : batches) batch.prepare(last - first, stride);
+    // Batches hold a few hundred contacts: computed and scattered while their buffers are still
+    // in cache, and memory that does not grow with the scene.
+    const std::size_t capacity = std::min<std::size_t>(last - first, pair_batch_capacity);
+    for (auto& batch : batches) batch.prepare(capacity, stride);
+    std::size_t active = 0;
+    auto flush = [&](std::size_t type) {
+      Batch& batch = batches[type];
+      batch.compute(*impl.pair_table[type]->model, dt, stride);
+      for (std::size_t c = 0; c < batch.count; ++c) {
+        const std::size_t s = batch.contact[c];
+        copy_history(batch.history.data() + c * stride, stride, impl.pair_history.data() + s * stride);
+        const Vec3 f = Batch::vector(batch.force, c);
+        const Vec3 moment = Batch::vector(batch.normal, c).cross(f);
+        Batch::put(impl.pair_force, s, f);
+        Batch::put(impl.pair_torque_i, s, Batch::vector(batch.torque_i, c) - batch.arm_i[c] * moment);
+        const std::size_t k = impl.incoming_position[s];
+        Batch::put(impl.incoming_force, k, f);
+        Batch::put(impl.incoming_torque, k, Batch::vector(batch.torque_j, c) - batch.arm_j[c] * moment);
+        if (f.squaredNorm() > 0.0 || batch.overlap[c] > 0.0) ++active;
+      }
+      batch.count = 0;
+    };
     for (std::size_t s = first; s < last; ++s) {
       const std::size_t i = impl.pair_row[s], j = list.partner[s];
       const std::size_t type = p.material[i] * n_materials + p.material[j];
@@ -685,7 +731,8 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
           impl.pair_active[s] = 0;
           std::fill_n(impl.pair_force.data() + 3 * s, 3, 0.0);
           std::fill_n(impl.pair_torque_i.data() + 3 * s, 3, 0.0);
-          std::fill_n(impl.pair_torque_j.data() + 3 * s, 3, 0.0);
+          std::fill_n(impl.incoming_force.data() + 3 * impl.incoming_position[s], 3, 0.0);
+          std::fill_n(impl.incoming_torque.data() + 3 * impl.incoming_position[s], 3, 0.0);
         }
         continue;
       }
@@ -698,23 +745,10 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       batches[type].add(static_cast<std::uint32_t>(s), overlap, normal, relative, p.angular_velocity[i], p.angular_velocity[j],
                         p.radius[i], p.radius[j], effective(p.radius[i], p.radius[j]), effective(p.mass[i], p.mass[j]), arm_i,
                         arm_j, history, stride);
+      if (batches[type].count == capacity) flush(type);
     }
-    std::size_t active = 0;
-    for (std::size_t type = 0; type < batches.size(); ++type) {
-      Batch& batch = batches[type];
-      if (batch.count == 0) continue;
-      batch.compute(*impl.pair_table[type]->model, dt, stride);
-      for (std::size_t c = 0; c < batch.count; ++c) {
-        const std::size_t s = batch.contact[c];
-        copy_history(batch.history.data() + c * stride, stride, impl.pair_history.data() + s * stride);
-        const Vec3 f = Batch::vector(batch.force, c);
-        const Vec3 moment = Batch::vector(batch.normal, c).cross(f);
-        Batch::put(impl.pair_force, s, f);
-        Batch::put(impl.pair_torque_i, s, Batch::vector(batch.torque_i, c) - batch.arm_i[c] * moment);
-        Batch::put(impl.pair_torque_j, s, Batch::vector(batch.torque_j, c) - batch.arm_j[c] * moment);
-        if (f.squaredNorm() > 0.0 || batch.overlap[c] > 0.0) ++active;
-      }
-    }
+    for (std::size_t type = 0; type < batches.size(); ++type)
+      if (batches[type].count > 0) flush(type);
     impl.active_by_thread[static_cast<std::size_t>(t)] = active;
 
     // Geometry: detect this step's contacts among each body's candidates.
@@ -755,10 +789,9 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
         torque += Batch::vector(impl.pair_torque_i, s);
       }
       for (std::uint32_t k = impl.incoming_start[i]; k < impl.incoming_start[i + 1]; ++k) {
-        const std::uint32_t s = impl.incoming_slot[k];
-        if (impl.pair_active[s] == 0) continue;
-        force -= Batch::vector(impl.pair_force, s);
-        torque += Batch::vector(impl.pair_torque_j, s);
+        if (impl.pair_active[impl.incoming_slot[k]] == 0) continue;
+        force -= Batch::vector(impl.incoming_force, k);
+        torque += Batch::vector(impl.incoming_torque, k);
       }
       p.force[i] = force;
       p.torque[i] = torque;

@@ -4,6 +4,7 @@
 // a 0.12 m x 0.12 m box and settle. Prints a table row and one RESULT line.
 //
 //   settle_benchmark --data FILE [--model hm|jkr] [--steps N] [--threads N] [--surface-energy G] [--final FILE]
+#include <algorithm>
 #include <tilth/shapes.hpp>
 #include <tilth/simulation.hpp>
 
@@ -112,6 +113,7 @@ int main(int argc, char** argv) try {
   settings.time_step = 1.4e-5;
   settings.skin = 3e-4;
   settings.threads = o.threads;
+  settings.sort_particles = true;
   const auto soil = simulation.add_material({"soil", 2610.0, 1.15e7, 0.41});
   tilth::Parameters parameters;
   parameters.set("restitution", 0.522).set("friction", 0.6).set("rolling_friction", 0.04);
@@ -143,7 +145,10 @@ int main(int argc, char** argv) try {
   if (!o.final_state.empty()) {
     std::ofstream out(o.final_state);
     const auto& p = simulation.particles();
-    for (std::size_t k = 0; k < n; ++k)
+    std::vector<std::size_t> by_id(n);  // in the data file's order, whatever the slots became
+    for (std::size_t k = 0; k < n; ++k) by_id[k] = k;
+    std::sort(by_id.begin(), by_id.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+    for (const std::size_t k : by_id)
       out << p.position[k].x() << ' ' << p.position[k].y() << ' ' << p.position[k].z() << ' ' << p.radius[k] << '\n';
   }
   std::printf("RESULT engine=tilth model=%s particles=%zu steps=%llu threads=%d wall_s=%.3f particle_steps_per_s=%.4g coordination=%.3f peak_rss_mb=%.1f rebuilds=%llu\n",

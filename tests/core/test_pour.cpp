@@ -2,12 +2,14 @@
 // The shipped pouring scene runs to rest, and a run is reproducible bit for bit from its seed.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 
 #include "support/contact_probe.hpp"
+#include "support/engine_fixtures.hpp"
 #include "tilth/scene.hpp"
 
 namespace {
@@ -73,5 +75,67 @@ TEST_SUITE("pour") {
     for (std::size_t k = 0; k < a.size(); ++k) identical = identical && a[k] == b[k];
     CHECK(identical);
     CHECK(c != a);
+  }
+}
+
+TEST_SUITE("particle sorting") {
+  // With simulation.sort_particles the slots follow the cell grid at every rebuild. A pour
+  // arrives in creation order, so slots really move; the run must still be the same for any
+  // thread count, keep every particle (by id), and come to the same kind of rest.
+  TEST_CASE("a sorted pour reorders the slots, keeps the ids, and is the same for any thread count") {
+    auto run = [](int threads) {
+      tilth::SceneOptions options;
+      options.plugins = tilth::testing::build_tree_plugins();
+      options.set = {"particles.0.count=300", "stop.end_time=0.12", "seed=4", "simulation.sort_particles=true", "output.progress=false"};
+      options.threads = threads;
+      auto scene = tilth::load_scene(std::filesystem::path(TILTH_SOURCE_DIR) / "examples" / "scenes" / "pour.yaml", options);
+      (void)scene.simulation->run(scene.stop);
+      return std::pair(scene.simulation->particles().id, scene.simulation->particles().position);
+    };
+    const auto [ids, positions] = run(1);
+    REQUIRE(ids.size() == 300);
+    CHECK_FALSE(std::is_sorted(ids.begin(), ids.end()));
+    auto sorted = ids;
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t k = 0; k < sorted.size(); ++k) CHECK(sorted[k] == k);
+    const auto [ids2, positions2] = run(2);
+    CHECK(ids2 == ids);
+    CHECK(positions2 == positions);
+  }
+
+  // Two spheres held pressed together while one is dragged sideways: the tangential spring
+  // (the contact's history) grows step by step. Sorting, switched on mid-run, reverses their
+  // slots at the next rebuild;
+  // the pair keeps its orientation (the lower id's row) and its history, so every step is the
+  // same bit for bit as without sorting. A lost or mirrored history would change the drag force.
+  TEST_CASE("a contact keeps its history and orientation when sorting swaps the particles' slots") {
+    auto run = [](bool sort) {
+      tilth::testing::SoilWorld world({"hertz_mindlin", {}}, 0.5, 0.5, 0.0);
+      auto& sim = *world.simulation;
+      sim.settings().skin = 2e-5;  // rebuilds every few steps as the dragged sphere moves
+      const double r = 1.5e-3;
+      // Created high, low, then a sphere far below that puts the grid's cell boundaries
+      // between the two: the grid's order (z slowest) reverses the three slots.
+      sim.add_particle({0.0, 0.0, 2.0 * r - 2e-5}, r, world.soil, {0.02, 0.0, 0.0});
+      sim.add_particle({0.0, 0.0, 0.0}, r, world.soil);
+      sim.add_particle({0.0, 0.0, -0.01}, r, world.soil);
+      auto& p = sim.particles();
+      for (std::size_t k = 0; k < 3; ++k) p.flags[k] = tilth::particle_fixed_translation | tilth::particle_fixed_rotation;
+      std::vector<double> drag;
+      for (int step = 0; step < 400; ++step) {
+        if (step == 100) sim.settings().sort_particles = sort;  // the spring is loaded by now
+        sim.step();
+        const auto lower = static_cast<std::size_t>(std::find(p.id.begin(), p.id.end(), 1) - p.id.begin());  // the resting sphere
+        drag.push_back(p.force[lower].x());
+      }
+      return std::pair(drag, p.id);
+    };
+    const auto [plain, plain_ids] = run(false);
+    const auto [sorted, sorted_ids] = run(true);
+    CHECK(plain_ids == std::vector<tilth::ParticleId>{0, 1, 2});
+    CHECK(sorted_ids == std::vector<tilth::ParticleId>{2, 1, 0});
+    CHECK(plain.back() > 0.0);          // dragged along +x by the spring (or sliding friction)
+    CHECK(plain.back() > plain[10]);    // the spring grew: the history was carried
+    CHECK(sorted == plain);
   }
 }

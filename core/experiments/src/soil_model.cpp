@@ -289,6 +289,7 @@ SoilWorld make_soil_world(const ResolvedParameters& p, std::shared_ptr<PluginHos
   sim.settings().gravity = Vec3(0.0, 0.0, -p.number("gravity"));
   sim.settings().rayleigh_fraction = p.number("rayleigh_fraction");
   sim.settings().threads = std::max(1, threads);
+  sim.settings().sort_particles = true;  // pours arrive in creation order, not in space
   return world;
 }
 

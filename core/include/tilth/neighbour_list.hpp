@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Half neighbour list in compressed sparse rows, built from a cell grid: every pair (i, j),
-// i < j, whose surfaces are closer than `extra` (m) appears once, in row i, rows and each
-// row's partners in increasing slot order.
+// Half neighbour list in compressed sparse rows, built from a cell grid: every pair whose
+// surfaces are closer than `extra` (m) appears once, in the row of its lower slot (or, given
+// the particles' ids, of its lower id, so that a pair keeps its orientation, and its contact
+// history its meaning, when slots are reordered); each row's partners in increasing slot order.
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -16,10 +19,17 @@ struct NeighbourList {
   [[nodiscard]] std::size_t pair_count() const { return partner.size(); }
 
   // Builds the list for spheres at `position` with `radius`, including pairs whose gap is
-  // below `extra` (interaction range + skin).
-  void build(const std::vector<Vec3>& position, const std::vector<double>& radius, double extra);
+  // below `extra` (interaction range + skin); with `id`, each pair in its lower id's row.
+  void build(const std::vector<Vec3>& position, const std::vector<double>& radius, double extra,
+             const std::vector<ParticleId>* id = nullptr);
+  // The slots in the order of the grid's cells (x fastest, then y, then z; increasing inside a
+  // cell): `order[k]` is the slot to put at k so that neighbours lie near each other.
+  void cell_order(const std::vector<Vec3>& position, const std::vector<double>& radius, double extra, std::vector<std::size_t>& order);
 
  private:
+  // Sorts the particles into cells one interaction diameter wide (wider when sparse).
+  void bin(const std::vector<Vec3>& position, const std::vector<double>& radius, double extra);
+  std::array<std::size_t, 3> dims_{};
   std::vector<std::uint32_t> cell_start_, cell_particles_, particle_cell_;
 };
 

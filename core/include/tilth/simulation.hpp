@@ -35,6 +35,10 @@ struct SimulationSettings {
   std::optional<std::pair<Vec3, Vec3>> domain;
   // Threads the step uses (OpenMP), never more. Results are the same bit for bit for any count.
   int threads = 1;
+  // At every neighbour-list rebuild, reorder the particles' slots along the cell grid so that
+  // partners lie near each other in memory: faster where particles arrive or mix (a pour), but
+  // slots change (ids do not; find a particle by ParticleStore::id). Off: slots keep their order.
+  bool sort_particles = false;
 };
 
 // When a run stops. A condition that is not set does not apply; the run stops at the first
