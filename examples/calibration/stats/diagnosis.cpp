@@ -10,6 +10,7 @@
 #include <map>
 #include <nlopt.hpp>
 #include <numeric>
+#include <optional>
 #include <set>
 
 #include "tilth_calibrate/design.hpp"
@@ -175,40 +176,84 @@ const ModelEmulator& EmulatorSet::get(const ModelSpec& model) {
     unit = unit_design(dimensions, wanted, seed);
     if (options_.progress) options_.progress(fmt::format("emulating {}: {} runs over {} parameters", model.name(), unit.rows(), dimensions));
     outputs = simulator_.simulate(model, to_actual(parameters, unit), seed, "design:" + model.name());
-    baseline_points_ = unit;
-    baseline_outputs_ = outputs;
+    own_runs_[model.name()] = {unit, outputs};
     runs_.emplace_back(model.name(), static_cast<int>(unit.rows()));
   } else {
     const auto catalog = simulator_.effects();
+    // The columns of each of the model's effects in its parameter layout.
+    std::vector<int> first_column;
+    {
+      int column = theta;
+      for (const auto& e : model.effects) {
+        first_column.push_back(column);
+        column += static_cast<int>(find_effect(catalog, e).parameters.size());
+      }
+    }
+    // Runs of a nested model (the effects in `kept` on, the others at their off values), mapped
+    // into this model's layout.
+    const auto nested = [&](const std::vector<std::size_t>& kept, const Runs& runs) {
+      Eigen::MatrixXd mapped(runs.unit.rows(), dimensions);
+      mapped.leftCols(theta) = runs.unit.leftCols(theta);
+      int source = theta;
+      for (std::size_t i = 0; i < model.effects.size(); ++i) {
+        const auto& effect_parameters = find_effect(catalog, model.effects[i]).parameters;
+        const bool on = std::find(kept.begin(), kept.end(), i) != kept.end();
+        for (std::size_t j = 0; j < effect_parameters.size(); ++j) {
+          const auto column = static_cast<Eigen::Index>(first_column[i] + static_cast<int>(j));
+          if (on) mapped.col(column) = runs.unit.col(source++);
+          else mapped.col(column).setConstant(effect_parameters[j].to_unit(effect_parameters[j].off_value));
+        }
+      }
+      return mapped;
+    };
+    std::vector<Eigen::MatrixXd> shared_units, shared_outputs;
+    Eigen::Index shared_baseline_rows = 0;
     const bool shares = std::all_of(model.effects.begin(), model.effects.end(),
                                     [&](const std::string& e) { return find_effect(catalog, e).has_off_value(); });
-    Eigen::MatrixXd shared_unit, shared_outputs;
     if (shares) {
       (void)get(ModelSpec{});  // the baseline's runs, at phi = off
-      shared_unit.resize(baseline_points_.rows(), dimensions);
-      shared_unit.leftCols(theta) = baseline_points_;
-      for (int j = theta; j < dimensions; ++j) {
-        const Parameter& p = parameters[static_cast<std::size_t>(j)];
-        shared_unit.col(j).setConstant(p.to_unit(p.off_value));
+      const Runs& base = own_runs_.at("baseline");
+      shared_units.push_back(nested({}, base));
+      shared_outputs.push_back(base.outputs);
+      shared_baseline_rows = base.unit.rows();
+    }
+    // Several effects: each member alone is this model with the others off, where they have an
+    // off value; its own runs count here too (its reused baseline runs are counted above).
+    std::vector<std::string> reused_members;
+    if (model.effects.size() == 2)
+      for (std::size_t i = 0; i < 2; ++i) {
+        const std::size_t partner = 1 - i;
+        if (!find_effect(catalog, model.effects[partner]).has_off_value()) continue;
+        const ModelSpec member{{model.effects[i]}};
+        (void)get(member);
+        const Runs& runs = own_runs_.at(member.name());
+        shared_units.push_back(nested({i}, runs));
+        shared_outputs.push_back(runs.outputs);
+        reused_members.push_back(fmt::format("{} of {}", runs.unit.rows(), member.name()));
       }
-      shared_outputs = baseline_outputs_;
-    }
-    const int fresh = std::max(options_.min_runs, wanted - static_cast<int>(shared_unit.rows() / 2));
+    // The own design's size counts only the baseline's reused runs (as for a single effect).
+    const int fresh = std::max(options_.min_runs, wanted - static_cast<int>(shared_baseline_rows / 2));
     const Eigen::MatrixXd fresh_unit = unit_design(dimensions, fresh, seed);
-    if (options_.progress)
-      options_.progress(fmt::format("emulating {}: {} new runs over {} parameters{}", model.name(), fresh_unit.rows(), dimensions,
-                                    shares ? fmt::format(", {} baseline runs reused at the effect's off value", shared_unit.rows()) : ""));
-    const Eigen::MatrixXd fresh_outputs = simulator_.simulate(model, to_actual(parameters, fresh_unit), seed, "design:" + model.name());
-    const auto added = fresh_unit.rows();
-    unit.resize(shared_unit.rows() + added, dimensions);
-    outputs.resize(shared_unit.rows() + added, fresh_outputs.cols());
-    if (shares) {
-      unit.topRows(shared_unit.rows()) = shared_unit;
-      outputs.topRows(shared_unit.rows()) = shared_outputs;
+    if (options_.progress) {
+      std::string reused = shares ? fmt::format(", {} baseline runs reused at the effect's off value", shared_baseline_rows) : "";
+      for (const auto& r : reused_members) reused += fmt::format(", {} runs reused", r);
+      options_.progress(fmt::format("emulating {}: {} new runs over {} parameters{}", model.name(), fresh_unit.rows(), dimensions, reused));
     }
-    unit.bottomRows(added) = fresh_unit;
-    outputs.bottomRows(added) = fresh_outputs;
-    runs_.emplace_back(model.name(), static_cast<int>(added));
+    const Eigen::MatrixXd fresh_outputs = simulator_.simulate(model, to_actual(parameters, fresh_unit), seed, "design:" + model.name());
+    own_runs_[model.name()] = {fresh_unit, fresh_outputs};
+    Eigen::Index rows = fresh_unit.rows();
+    for (const auto& u : shared_units) rows += u.rows();
+    unit.resize(rows, dimensions);
+    outputs.resize(rows, fresh_outputs.cols());
+    Eigen::Index at = 0;
+    for (std::size_t s = 0; s < shared_units.size(); ++s) {
+      unit.middleRows(at, shared_units[s].rows()) = shared_units[s];
+      outputs.middleRows(at, shared_units[s].rows()) = shared_outputs[s];
+      at += shared_units[s].rows();
+    }
+    unit.bottomRows(fresh_unit.rows()) = fresh_unit;
+    outputs.bottomRows(fresh_unit.rows()) = fresh_outputs;
+    runs_.emplace_back(model.name(), static_cast<int>(fresh_unit.rows()));
   }
   emulator->fit(unit, outputs, seed);
   emulators_.push_back(std::move(emulator));
@@ -621,41 +666,54 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
     v.kind = "effect";
     v.effects = {best->model.name()};
     bool settled = false;
-    if (best->fit.p_value < options.residual_p && options.try_pairs && d.candidates.size() > 1) {
-      // One effect leaves a gap: try pairs of the strongest candidates.
-      const std::size_t top = std::min(d.candidates.size(), static_cast<std::size_t>(std::max(2, options.pair_candidates)));
-      const Fit* best_pair = nullptr;
-      Fit pair_fit;
-      for (std::size_t a = 0; a < top; ++a)
-        for (std::size_t b = a + 1; b < top; ++b) {
-          if (d.candidates[b].delta_bic < 0.0) continue;
-          std::vector<std::string> pair{d.candidates[a].model.name(), d.candidates[b].model.name()};
-          std::sort(pair.begin(), pair.end(), [&](const std::string& x, const std::string& y) {
-            const auto rank = [&](const std::string& n) { return std::find_if(catalog.begin(), catalog.end(), [&](const Effect& e) { return e.name == n; }) - catalog.begin(); };
-            return rank(x) < rank(y);
-          });
-          const ModelSpec model{pair};
-          progress(fmt::format("refitting the pair {}", model.name()));
-          const ModelEmulator& emulator = emulators.get(model);
-          Fit fit = full_fit(emulator, problem, seed + text_hash(model.name()) % 9973);
-          CandidateScore score;
-          score.model = model;
-          score.fit = fit;
-          score.delta_bic = d.baseline.bic - fit.bic;
-          score.held_out_gain = d.baseline.held_out_gap - fit.held_out_gap;
-          d.candidates.push_back(score);
-          if (fit.bic < best->fit.bic - options.evidence_bic && (!best_pair || fit.bic < best_pair->bic)) {
-            pair_fit = fit;
-            best_pair = &pair_fit;
-          }
-        }
-      best = &d.candidates.front();  // push_back may have moved it
+    if (options.try_pairs && d.candidates.size() > 1) {
+      // A second effect beside the first (forward selection): the best single paired with every
+      // other candidate, whatever that one scored alone (a weak effect beside a strong one is
+      // masked until the strong one is modelled), plus the pairs of the next strongest (the best
+      // single may be a compromise between two others). Tried whenever one effect is named, not
+      // only when it leaves a gap: a single that fits within noise can still hide a weaker
+      // partner. The pair must lower BIC below the best single's by evidence_bic (the extra
+      // parameter's log n penalty included), and its held-out gap must not grow by more than the
+      // held-out veto allows, as for a single against the baseline.
+      const std::size_t singles = d.candidates.size();
+      const std::size_t top = std::min(singles, static_cast<std::size_t>(std::max(2, options.pair_candidates)));
+      std::vector<std::pair<std::size_t, std::size_t>> pairs;
+      for (std::size_t b = 1; b < singles; ++b) pairs.emplace_back(0, b);
+      for (std::size_t a = 1; a < top; ++a)
+        for (std::size_t b = a + 1; b < top; ++b)
+          if (d.candidates[b].delta_bic >= 0.0) pairs.emplace_back(a, b);
+      const double single_bic = best->fit.bic, single_held_out = best->fit.held_out_gap;
+      const std::string single_name = best->model.name();
+      const double single_p = best->fit.p_value;
+      std::optional<Fit> best_pair;
+      for (const auto& [a, b] : pairs) {
+        std::vector<std::string> pair{d.candidates[a].model.name(), d.candidates[b].model.name()};
+        std::sort(pair.begin(), pair.end(), [&](const std::string& x, const std::string& y) {
+          const auto rank = [&](const std::string& n) { return std::find_if(catalog.begin(), catalog.end(), [&](const Effect& e) { return e.name == n; }) - catalog.begin(); };
+          return rank(x) < rank(y);
+        });
+        const ModelSpec model{pair};
+        progress(fmt::format("refitting the pair {}", model.name()));
+        const ModelEmulator& emulator = emulators.get(model);
+        Fit fit = full_fit(emulator, problem, seed + text_hash(model.name()) % 9973);
+        CandidateScore score;
+        score.model = model;
+        score.fit = fit;
+        score.delta_bic = d.baseline.bic - fit.bic;
+        score.held_out_gain = d.baseline.held_out_gap - fit.held_out_gap;
+        d.candidates.push_back(score);  // may move the singles: indices only above
+        const bool vetoed = fit.held_out_gap - single_held_out > 0.25;
+        if (fit.bic < single_bic - options.evidence_bic && !vetoed && (!best_pair || fit.bic < best_pair->bic)) best_pair = fit;
+      }
+      best = &d.candidates.front();
       if (best_pair && best_pair->p_value >= options.residual_p) {
         v.kind = "two-effects";
         v.effects = best_pair->model.effects;
-        v.explanation = fmt::format("one effect leaves a gap (best single: {}, p = {:.3g}); {} closes it (p = {:.3g}, BIC {:.1f} below the single)",
-                                    best->model.name(), best->fit.p_value, best_pair->model.name(), best_pair->p_value,
-                                    best->fit.bic - best_pair->bic);
+        v.explanation = single_p < options.residual_p
+                            ? fmt::format("one effect leaves a gap (best single: {}, p = {:.3g}); {} closes it (p = {:.3g}, BIC {:.1f} below the single)",
+                                          single_name, single_p, best_pair->model.name(), best_pair->p_value, single_bic - best_pair->bic)
+                            : fmt::format("{} fits better than the best single, {} (BIC {:.1f} below it; p = {:.3g} against {:.3g})",
+                                          best_pair->model.name(), single_name, single_bic - best_pair->bic, best_pair->p_value, single_p);
         chosen = *best_pair;
         settled = true;
       }

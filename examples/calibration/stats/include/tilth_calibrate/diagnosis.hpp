@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -162,7 +163,10 @@ struct DiagnosisOptions {
   int history_samples = 20000;       // parameter points for history matching
   int bootstrap = 200;               // bootstrap replicates of the measurement noise
   int fit_starts = 6;                // local searches per fit
-  bool try_pairs = true;             // refit pairs of the best candidates when one does not close the gap
+  // Whenever one effect is named: refit the best single paired with every other candidate, and
+  // the pairs among the `pair_candidates` best; a pair is named when its BIC is evidence_bic
+  // below the best single's (held-out gap not worse by more than 0.25) and it fits (residual_p).
+  bool try_pairs = true;
   int pair_candidates = 3;
   std::vector<std::string> candidates;  // empty: the whole catalog
   // Progress lines (stage, runs) on stderr.
@@ -259,7 +263,9 @@ struct Diagnosis {
 // The emulators of every model asked for, built once from deterministic space-filling designs
 // (the same designs for any measurements, so twin cases and repeated diagnoses share runs;
 // the simulator caches them, e.g. in the campaign store). A candidate whose parameters all have
-// an off value reuses the baseline's runs at phi = off.
+// an off value reuses the baseline's runs at phi = off; a pair of effects also reuses each
+// member's own runs where its partner has an off value (a run of A is a run of A+B at B off),
+// on top of its own design, whose size is unchanged.
 class EmulatorSet {
  public:
   EmulatorSet(Simulator& simulator, const DiagnosisOptions& options);
@@ -273,7 +279,13 @@ class EmulatorSet {
   DiagnosisOptions options_;
   std::vector<std::unique_ptr<ModelEmulator>> emulators_;
   std::vector<std::pair<std::string, int>> runs_;
-  Eigen::MatrixXd baseline_points_, baseline_outputs_;
+  // Each model's own design runs (unit points in its parameter layout, outputs), for the models
+  // that nest it: the baseline's for every candidate with an off value, a single effect's for
+  // the pairs it belongs to (at the partner's off value).
+  struct Runs {
+    Eigen::MatrixXd unit, outputs;
+  };
+  std::map<std::string, Runs> own_runs_;
 };
 
 // Diagnoses the measurements. Throws InputError when a measurement is not among the
