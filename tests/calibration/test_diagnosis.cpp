@@ -114,6 +114,36 @@ TEST_SUITE("diagnosis") {
     CHECK(d.gap.shrinkage >= 0.5);
   }
 
+  TEST_CASE("two effects: a weak second effect beside a strong one is named though the strong one alone fits") {
+    // Pairs are tried whenever one effect is named: here plasticity alone leaves no gap
+    // (p >= residual_p), yet capillary at half its range is still there, and the pair lowers
+    // BIC below the single by more than evidence_bic.
+    StandInSimulator simulator;
+    const DiagnosisOptions options = quick();
+    EmulatorSet emulators(simulator, options);
+    const auto catalog = simulator.effects();
+    const auto at = [&](const std::string& name, double u) { return find_effect(catalog, name).parameters.front().from_unit(u); };
+    const auto d = diagnose(emulators, measure(simulator, ModelSpec{{"capillary", "plasticity"}}, with(centre_theta, {at("capillary", 0.5), at("plasticity", 0.9)}), 5),
+                            options);
+    INFO(d.verdict.explanation);
+    const auto single = std::find_if(d.candidates.begin(), d.candidates.end(), [](const CandidateScore& c) { return c.model.effects.size() == 1; });
+    REQUIRE(single != d.candidates.end());
+    CHECK(single->model.name() == "plasticity");
+    CHECK(single->fit.p_value >= options.residual_p);  // the old rule would not have tried pairs
+    CHECK(d.verdict.kind == "two-effects");
+    CHECK(ModelSpec{d.verdict.effects}.name() == "capillary+plasticity");
+    CHECK(d.verdict.ranking.front() == "capillary+plasticity");
+    CHECK(d.chosen.bic < single->fit.bic - options.evidence_bic);
+    // Every partner of the best single was refitted, whatever it scored alone.
+    for (const auto& effect : catalog) {
+      if (effect.name == "plasticity") continue;
+      std::vector<std::string> pair{effect.name, "plasticity"};
+      if (effect.name == "base-roughness" || effect.name == "stiffness") pair = {"plasticity", effect.name};
+      const auto name = ModelSpec{pair}.name();
+      CHECK(std::any_of(d.candidates.begin(), d.candidates.end(), [&](const CandidateScore& c) { return c.model.name() == name; }));
+    }
+  }
+
   TEST_CASE("the truth not among the candidates: 'none of the candidates'") {
     StandInSimulator simulator;
     DiagnosisOptions options = quick();
@@ -143,6 +173,18 @@ TEST_SUITE("diagnosis") {
     (void)emulators.get(ModelSpec{{"rolling-epsd"}});  // no off value: no reuse
     CHECK(simulator.simulations() == 40 + 25 + 5);
     CHECK(emulators.get(ModelSpec{{"capillary"}}).runs() == 40);
+    // A pair reuses the baseline's runs and each member's own runs (at the partner's off value)
+    // on top of its own design, whose size is that of a model without the members' runs.
+    (void)emulators.get(ModelSpec{{"plasticity"}});
+    CHECK(simulator.simulations() == 70 + 16);
+    (void)emulators.get(ModelSpec{{"capillary", "plasticity"}});
+    // 30 wanted, 12 counted from the baseline's runs: 18 new + 3 replicates.
+    CHECK(simulator.simulations() == 86 + 21);
+    CHECK(emulators.get(ModelSpec{{"capillary", "plasticity"}}).runs() == 24 + 16 + 16 + 21);
+    // rolling-epsd has no off value: its runs are runs of rolling-epsd+capillary at capillary
+    // off, but capillary's are not runs of the pair, and no baseline run is.
+    (void)emulators.get(ModelSpec{{"rolling-epsd", "capillary"}});
+    CHECK(emulators.get(ModelSpec{{"rolling-epsd", "capillary"}}).runs() == 30 + (30 + 6));
   }
 
   TEST_CASE("the same seed gives the same diagnosis; confirmation simulates both optima") {
