@@ -282,13 +282,9 @@ struct Simulation::Impl {
   std::vector<std::uint32_t> pair_row;          // slot -> particle i of the pair
   std::vector<std::uint32_t> incoming_start;    // CSR over particles j: the slots whose partner is j
   std::vector<std::uint32_t> incoming_slot;
-  std::vector<std::uint32_t> incoming_position;  // slot -> its index k in incoming_slot
   std::vector<double> pair_history;             // [pairs * stride]
   std::vector<std::uint8_t> pair_active;        // 1 while within the model's range
-  // This step's pair forces: on i and its torque by slot, on j and its torque by incoming
-  // index, written there by the force computation so that the gather reads both in order.
-  std::vector<double> pair_force, pair_torque_i;    // [3 pairs], by slot
-  std::vector<double> incoming_force, incoming_torque;  // [3 pairs], by incoming index
+  std::vector<double> pair_force, pair_torque_i, pair_torque_j;  // [3 pairs], this step
   std::vector<Vec3> position_at_build;
   std::vector<ParticleId> id_at_build;  // slot -> id when the list was built
   std::vector<std::uint32_t> old_slot_of_id;  // rebuild scratch: id -> slot in the old list
@@ -590,8 +586,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     impl.pair_active.assign(pairs, 0);
     impl.pair_force.assign(3 * pairs, 0.0);
     impl.pair_torque_i.assign(3 * pairs, 0.0);
-    impl.incoming_force.assign(3 * pairs, 0.0);
-    impl.incoming_torque.assign(3 * pairs, 0.0);
+    impl.pair_torque_j.assign(3 * pairs, 0.0);
     impl.pair_row.resize(pairs);
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t s = list.row_start[i]; s < list.row_start[i + 1]; ++s) impl.pair_row[s] = static_cast<std::uint32_t>(i);
@@ -604,8 +599,6 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       std::vector<std::uint32_t> fill(impl.incoming_start.begin(), impl.incoming_start.end() - 1);
       for (std::size_t s = 0; s < pairs; ++s) impl.incoming_slot[fill[list.partner[s]]++] = static_cast<std::uint32_t>(s);
     }
-    impl.incoming_position.resize(pairs);
-    for (std::size_t k = 0; k < pairs; ++k) impl.incoming_position[impl.incoming_slot[k]] = static_cast<std::uint32_t>(k);
     // A new pair (i, j) continues an old contact when both particles were in the old list and
     // were partners there: in the row of the same (lower-id) particle, as the list orders
     // pairs by id (rows sorted by partner: a short search in the old row).
@@ -710,9 +703,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
         const Vec3 moment = Batch::vector(batch.normal, c).cross(f);
         Batch::put(impl.pair_force, s, f);
         Batch::put(impl.pair_torque_i, s, Batch::vector(batch.torque_i, c) - batch.arm_i[c] * moment);
-        const std::size_t k = impl.incoming_position[s];
-        Batch::put(impl.incoming_force, k, f);
-        Batch::put(impl.incoming_torque, k, Batch::vector(batch.torque_j, c) - batch.arm_j[c] * moment);
+        Batch::put(impl.pair_torque_j, s, Batch::vector(batch.torque_j, c) - batch.arm_j[c] * moment);
         if (f.squaredNorm() > 0.0 || batch.overlap[c] > 0.0) ++active;
       }
       batch.count = 0;
@@ -731,8 +722,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
           impl.pair_active[s] = 0;
           std::fill_n(impl.pair_force.data() + 3 * s, 3, 0.0);
           std::fill_n(impl.pair_torque_i.data() + 3 * s, 3, 0.0);
-          std::fill_n(impl.incoming_force.data() + 3 * impl.incoming_position[s], 3, 0.0);
-          std::fill_n(impl.incoming_torque.data() + 3 * impl.incoming_position[s], 3, 0.0);
+          std::fill_n(impl.pair_torque_j.data() + 3 * s, 3, 0.0);
         }
         continue;
       }
@@ -789,9 +779,10 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
         torque += Batch::vector(impl.pair_torque_i, s);
       }
       for (std::uint32_t k = impl.incoming_start[i]; k < impl.incoming_start[i + 1]; ++k) {
-        if (impl.pair_active[impl.incoming_slot[k]] == 0) continue;
-        force -= Batch::vector(impl.incoming_force, k);
-        torque += Batch::vector(impl.incoming_torque, k);
+        const std::uint32_t s = impl.incoming_slot[k];
+        if (impl.pair_active[s] == 0) continue;
+        force -= Batch::vector(impl.pair_force, s);
+        torque += Batch::vector(impl.pair_torque_j, s);
       }
       p.force[i] = force;
       p.torque[i] = torque;
