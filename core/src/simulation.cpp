@@ -16,6 +16,7 @@
 #include <string>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 
 #include "tilth/error.hpp"
 
@@ -535,7 +536,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
   Vec3 gravity = settings_.gravity;  // as the step reads it; observers may change it between steps
   const std::size_t stride = impl.history_stride;
   const std::size_t n_materials = materials_.size();
-  const int threads = impl.threads;
+  [[maybe_unused]] const int threads = impl.threads;  // read by the OpenMP pragma only
   const double limit_sq = 0.25 * impl.skin * impl.skin;
 
   // Reach (m) of a body's contacts with particles: the largest sphere plus the model's range.
@@ -555,10 +556,10 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
 
   auto rebuild = [&] {
     // The old list, to carry its contacts' history into the new one by the particles' ids.
-    const std::vector<std::uint32_t> old_row_start = std::move(impl.neighbours.row_start);
-    const std::vector<std::uint32_t> old_partner = std::move(impl.neighbours.partner);
-    const std::vector<double> old_history = std::move(impl.pair_history);
-    const std::vector<std::uint8_t> old_active = std::move(impl.pair_active);
+    const std::vector<std::uint32_t> old_row_start = std::exchange(impl.neighbours.row_start, {});
+    const std::vector<std::uint32_t> old_partner = std::exchange(impl.neighbours.partner, {});
+    const std::vector<double> old_history = std::exchange(impl.pair_history, {});
+    const std::vector<std::uint8_t> old_active = std::exchange(impl.pair_active, {});
 
     // Remove particles that left the domain.
     if (settings_.domain) {
@@ -948,7 +949,8 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       // half kick and drift, and how far the particles are from where the list was built.
       {
         const std::size_t n = p.size();
-        const auto [begin, end] = chunk(n, team, t);
+        const auto range = chunk(n, team, t);
+        const std::size_t begin = range.first, end = range.second;  // captured below: not a structured binding
         const bool measure = !impl.rebuild_needed && impl.position_at_build.size() == n;
         if (walls_pending) add_wall_forces(begin, end);
         auto with = [&](auto twice) {
