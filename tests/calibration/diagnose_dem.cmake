@@ -1,10 +1,13 @@
 # SPDX-License-Identifier: MIT
 # The diagnosis end to end on real DEM runs, test-sized (data/diagnosis_dem_tiny.yaml): one twin
 # case through twin generate / diagnose / score with two candidates, then the same diagnosis
-# again, which must simulate nothing (every run comes from the store).
-file(REMOVE_RECURSE "${WORK_DIR}")
+# again from the folder moved elsewhere (its suite inside it, recorded relative to it), which
+# must simulate nothing (every run comes from the store that moved with it).
+file(REMOVE_RECURSE "${WORK_DIR}" "${WORK_DIR}-moved")
 include(${CMAKE_CURRENT_LIST_DIR}/run_step.cmake)
-run_step(${PROGRAM} twin generate --simulator dem --suite "${SUITE}" --cases 1 --seed 5150 --noise-runs 4 --jobs 2 --out "${WORK_DIR}" --quiet)
+file(MAKE_DIRECTORY "${WORK_DIR}")
+configure_file("${SUITE}" "${WORK_DIR}/suite.yaml" COPYONLY)
+run_step(${PROGRAM} twin generate --simulator dem --suite "${WORK_DIR}/suite.yaml" --cases 1 --seed 5150 --noise-runs 4 --jobs 2 --out "${WORK_DIR}" --quiet)
 run_step(${PROGRAM} twin diagnose "${WORK_DIR}" --candidates base-roughness,stiffness --bootstrap 10 --jobs 2 --quiet)
 run_step(${PROGRAM} twin score "${WORK_DIR}")
 if(NOT EXISTS "${WORK_DIR}/case-001/diagnosis/report.md" OR NOT EXISTS "${WORK_DIR}/case-001/diagnosis/diagnosis.json")
@@ -15,7 +18,13 @@ string(JSON confirmed GET "${diagnosis}" gap confirmed_before)
 if(confirmed STREQUAL "null" OR confirmed STREQUAL "")
   message(FATAL_ERROR "no confirmatory simulation in the diagnosis")
 endif()
-run_step(${PROGRAM} twin diagnose "${WORK_DIR}" --candidates base-roughness,stiffness --bootstrap 10 --jobs 2)
+file(READ "${WORK_DIR}/twin.json" setup)
+string(JSON suite GET "${setup}" suite)
+if(NOT suite STREQUAL "suite.yaml")
+  message(FATAL_ERROR "twin.json records the suite inside the folder as '${suite}', not relative to it")
+endif()
+file(RENAME "${WORK_DIR}" "${WORK_DIR}-moved")
+run_step(${PROGRAM} twin diagnose "${WORK_DIR}-moved" --candidates base-roughness,stiffness --bootstrap 10 --jobs 2)
 if(NOT last_output MATCHES "runs: 0 simulated")
   message(FATAL_ERROR "the second diagnosis simulated again:\n${last_output}")
 endif()

@@ -260,7 +260,10 @@ TwinSetup read_setup(const fs::path& directory) {
   std::ifstream in(file);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const json::Value root = json::parse(text, file.string());
-  return {root.at("simulator").as_string("simulator"), root.find("suite") ? root.at("suite").as_string("suite") : ""};
+  std::string suite = root.find("suite") ? root.at("suite").as_string("suite") : "";
+  // A suite inside the twin folder is stored relative to it, so the folder can move (a clone).
+  if (!suite.empty() && fs::path(suite).is_relative()) suite = (directory / suite).string();
+  return {root.at("simulator").as_string("simulator"), suite};
 }
 
 int twin_generate(std::span<const std::string> raw) {
@@ -300,7 +303,14 @@ int twin_generate(std::span<const std::string> raw) {
   json::write_file(out / "sealed" / "answers.json", answers);
   json::Value setup = json::Value::object();
   setup.set("simulator", json::Value(session.kind));
-  if (!session.suite_file.empty()) setup.set("suite", json::Value(fs::absolute(session.suite_file).string()));
+  if (!session.suite_file.empty()) {
+    // Relative to the twin folder when it lies inside it (the embedded suite's copy), so the
+    // folder, its store and its suite move together; absolute otherwise.
+    const fs::path suite = fs::absolute(session.suite_file).lexically_normal();
+    const fs::path inside = suite.lexically_relative(fs::absolute(out).lexically_normal());
+    const bool within = !inside.empty() && *inside.begin() != "..";
+    setup.set("suite", json::Value((within ? inside : suite).generic_string()));
+  }
   setup.set("cases", json::Value(options.cases));
   setup.set("seed", json::Value(static_cast<double>(options.seed)));
   setup.set("noise_fraction", json::Value(options.noise_fraction));
