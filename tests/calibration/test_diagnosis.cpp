@@ -48,6 +48,17 @@ std::vector<double> with(std::vector<double> theta, std::initializer_list<double
   return theta;
 }
 
+// Diagnoses a truth of two stand-in effects at unit positions `u_first`, `u_second` of their
+// ranges (theta at the centre, measurement seed 5), with quick() options and fresh emulators.
+Diagnosis diagnose_two_effects(const std::string& first, double u_first, const std::string& second, double u_second) {
+  StandInSimulator simulator;
+  EmulatorSet emulators(simulator, quick());
+  const auto catalog = simulator.effects();
+  const auto at = [&](const std::string& name, double u) { return find_effect(catalog, name).parameters.front().from_unit(u); };
+  return diagnose(emulators, measure(simulator, ModelSpec{{first, second}}, with(centre_theta, {at(first, u_first), at(second, u_second)}), 5),
+                  quick());
+}
+
 }  // namespace
 
 TEST_SUITE("diagnosis") {
@@ -101,13 +112,7 @@ TEST_SUITE("diagnosis") {
   }
 
   TEST_CASE("two effects: the pair is named when one leaves a gap") {
-    StandInSimulator simulator;
-    const DiagnosisOptions options = quick();
-    EmulatorSet emulators(simulator, options);
-    const auto catalog = simulator.effects();
-    const auto at = [&](const std::string& name, double u) { return find_effect(catalog, name).parameters.front().from_unit(u); };
-    const auto d = diagnose(emulators, measure(simulator, ModelSpec{{"capillary", "stiffness"}}, with(centre_theta, {at("capillary", 0.9), at("stiffness", 0.9)}), 5),
-                            options);
+    const auto d = diagnose_two_effects("capillary", 0.9, "stiffness", 0.9);
     INFO(d.verdict.explanation);
     CHECK(d.verdict.kind == "two-effects");
     CHECK(ModelSpec{d.verdict.effects}.name() == "capillary+stiffness");
@@ -118,13 +123,8 @@ TEST_SUITE("diagnosis") {
     // Pairs are tried whenever one effect is named: here plasticity alone leaves no gap
     // (p >= residual_p), yet capillary at half its range is still there, and the pair lowers
     // BIC below the single by more than evidence_bic.
-    StandInSimulator simulator;
     const DiagnosisOptions options = quick();
-    EmulatorSet emulators(simulator, options);
-    const auto catalog = simulator.effects();
-    const auto at = [&](const std::string& name, double u) { return find_effect(catalog, name).parameters.front().from_unit(u); };
-    const auto d = diagnose(emulators, measure(simulator, ModelSpec{{"capillary", "plasticity"}}, with(centre_theta, {at("capillary", 0.5), at("plasticity", 0.9)}), 5),
-                            options);
+    const auto d = diagnose_two_effects("capillary", 0.5, "plasticity", 0.9);
     INFO(d.verdict.explanation);
     const auto single = std::find_if(d.candidates.begin(), d.candidates.end(), [](const CandidateScore& c) { return c.model.effects.size() == 1; });
     REQUIRE(single != d.candidates.end());
@@ -135,7 +135,7 @@ TEST_SUITE("diagnosis") {
     CHECK(d.verdict.ranking.front() == "capillary+plasticity");
     CHECK(d.chosen.bic < single->fit.bic - options.evidence_bic);
     // Every partner of the best single was refitted, whatever it scored alone.
-    for (const auto& effect : catalog) {
+    for (const auto& effect : StandInSimulator().effects()) {
       if (effect.name == "plasticity") continue;
       std::vector<std::string> pair{effect.name, "plasticity"};
       if (effect.name == "base-roughness" || effect.name == "stiffness") pair = {"plasticity", effect.name};

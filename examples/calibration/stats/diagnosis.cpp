@@ -647,9 +647,10 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
   d.chosen = d.baseline;
   const CandidateScore* best = d.candidates.empty() ? nullptr : &d.candidates.front();
   const CandidateScore* second = d.candidates.size() > 1 ? &d.candidates[1] : nullptr;
-  // A held-out gap that grows by more than a quarter vetoes the in-sample evidence (NaN: one
-  // group only, nothing held out, no veto).
-  const bool strong = best && best->delta_bic >= options.evidence_bic && !(best->held_out_gain < -0.25);
+  // A held-out gap that grows by more than held_out_veto over the reference model's vetoes the
+  // in-sample evidence (NaN: one group only, nothing held out, no veto).
+  const auto held_out_vetoed = [&](double gap, double reference_gap) { return gap - reference_gap > options.held_out_veto; };
+  const bool strong = best && best->delta_bic >= options.evidence_bic && !held_out_vetoed(best->fit.held_out_gap, d.baseline.held_out_gap);
   if (!strong) {
     if (d.baseline.p_value >= options.adequate_p) {
       v.kind = "no-effect-needed";
@@ -702,8 +703,9 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
         score.delta_bic = d.baseline.bic - fit.bic;
         score.held_out_gain = d.baseline.held_out_gap - fit.held_out_gap;
         d.candidates.push_back(score);  // may move the singles: indices only above
-        const bool vetoed = fit.held_out_gap - single_held_out > 0.25;
-        if (fit.bic < single_bic - options.evidence_bic && !vetoed && (!best_pair || fit.bic < best_pair->bic)) best_pair = fit;
+        if (fit.bic < single_bic - options.evidence_bic && !held_out_vetoed(fit.held_out_gap, single_held_out) &&
+            (!best_pair || fit.bic < best_pair->bic))
+          best_pair = fit;
       }
       best = &d.candidates.front();
       if (best_pair && best_pair->p_value >= options.residual_p) {

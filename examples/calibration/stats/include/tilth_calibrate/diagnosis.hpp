@@ -159,13 +159,14 @@ struct DiagnosisOptions {
   double evidence_bic = 6.0;         // Delta BIC over the baseline for "strong evidence" (Kass & Raftery 1995)
   double ambiguity_bic = 2.0;        // two candidates within this Delta BIC: "not identifiable"
   double residual_p = 0.001;         // the chosen model's chi^2 p-value below this: a gap remains
+  double held_out_veto = 0.25;       // a held-out G that grows by more than this vetoes in-sample evidence
   double implausibility_cutoff = 3.0;
   int history_samples = 20000;       // parameter points for history matching
   int bootstrap = 200;               // bootstrap replicates of the measurement noise
   int fit_starts = 6;                // local searches per fit
   // Whenever one effect is named: refit the best single paired with every other candidate, and
   // the pairs among the `pair_candidates` best; a pair is named when its BIC is evidence_bic
-  // below the best single's (held-out gap not worse by more than 0.25) and it fits (residual_p).
+  // below the best single's (held-out gap not worse by more than held_out_veto) and it fits (residual_p).
   bool try_pairs = true;
   int pair_candidates = 3;
   std::vector<std::string> candidates;  // empty: the whole catalog
