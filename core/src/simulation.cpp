@@ -270,6 +270,7 @@ struct WallApplied {
 
 struct Simulation::Impl {
   std::vector<std::optional<PairInteraction>> pair_table;  // [a * materials + b]
+  std::vector<double> range_by_type;  // m, pair_table[type]->range, read in the pair loop
   std::size_t material_count = 0;
   std::vector<Source> sources;
   std::vector<std::shared_ptr<Observer>> observers;
@@ -285,7 +286,14 @@ struct Simulation::Impl {
   std::vector<std::uint32_t> incoming_slot;
   std::vector<double> pair_history;             // [pairs * stride]
   std::vector<std::uint8_t> pair_active;        // 1 while within the model's range
-  std::vector<double> pair_force, pair_torque_i, pair_torque_j;  // [3 pairs], this step
+  std::vector<double> pair_force, pair_torque_i, pair_torque_j;  // [3 pairs], this step, for gathered sides
+  // Who sums particle k's pair forces: a thread that computes every slot touching k adds them
+  // to k as it goes (`summing_thread[k]`); the others (`gathered`) are summed from the pair
+  // arrays after barrier B. Both add in slot order, so results do not depend on which.
+  std::vector<std::uint16_t> summing_thread;
+  std::vector<std::vector<std::uint32_t>> summed_by_thread;  // [thread] the particles it sums
+  std::vector<std::uint32_t> gathered;
+  int summing_team = 0;  // team size the assignment is for; 0 before the first
   std::vector<Vec3> position_at_build;
   std::vector<ParticleId> id_at_build;  // slot -> id when the list was built
   std::vector<std::uint32_t> old_slot_of_id;  // rebuild scratch: id -> slot in the old list
@@ -324,12 +332,15 @@ struct Simulation::Impl {
   // larger sphere, and R* = R against a wall).
   void update_ranges(double largest_radius) {
     max_range = 0.0;
-    for (auto& entry : pair_table) {
+    range_by_type.assign(pair_table.size(), 0.0);
+    for (std::size_t type = 0; type < pair_table.size(); ++type) {
+      auto& entry = pair_table[type];
       if (!entry) continue;
       entry->range = entry->model->interaction_range(largest_radius);
       if (!(entry->range >= 0.0) || !std::isfinite(entry->range))
         throw Error(fmt::format("contact model '{}' declares an invalid interaction range", entry->model_name));
       max_range = std::max(max_range, entry->range);
+      range_by_type[type] = entry->range;
     }
     range_radius = largest_radius;
   }
@@ -516,16 +527,18 @@ void Simulation::step() {
 //      first half kick, the drift and its largest displacement since the last rebuild; the
 //      stepping thread kicks and moves the bodies and advances the clock.        -> barrier A
 //   S  only when needed: the stepping thread lets the sources emit and rebuilds.  -> barrier S
-//   2  pair forces over a range of slots; wall contact detection over a range of each body's
-//      candidates.                                                                -> barrier B
+//   2  pair forces over a range of slots, added at once to the particles all of whose slots
+//      are in the range (on one thread: nearly all); wall contact detection over a range of
+//      each body's candidates.                                                    -> barrier B
 //   3  the stepping thread computes the wall contacts (they are few) while the others, and then
-//      it, sum the particles' pair forces over blocks of particles taken in turn. -> barrier C
+//      it, gather the other particles' pair forces over blocks taken in turn.     -> barrier C
 //   with observers, before the next step: wall forces and second half kick (as at the end)
 //                                                      -> barrier K, observers -> barrier O
 // After the last step each thread adds the wall forces and the second half kick for its
 // particles, and the region ends. Fusing phases changes no arithmetic: each particle gets the
 // same operations in the same order as with one loop (and one parallel region) per phase, each
-// half kick its own addition, so results are the same bit for bit for any number of threads.
+// half kick its own addition, and every particle's pair forces are added in slot order, summed
+// as computed or gathered; so results are the same bit for bit for any number of threads.
 // The stepping thread (the caller, thread 0) runs the sources, rebuilds and observers.
 void Simulation::advance(std::uint64_t steps, double* particle_steps) {
   if (steps == 0) return;
@@ -554,7 +567,41 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     return true;
   };
 
-  auto rebuild = [&] {
+  // Which thread sums each particle's pair forces, for a team of `team`: the one whose chunk of
+  // slots holds every slot touching the particle, else the gather. A thread adds its contacts
+  // in slot order only when they all go through one batch type: one particle material.
+  auto assign_summing = [&](int team) {
+    const auto& list = impl.neighbours;
+    const std::size_t n = list.row_start.empty() ? 0 : list.row_start.size() - 1;
+    const auto gathered = static_cast<std::uint16_t>(team);
+    impl.summing_thread.assign(n, gathered);
+    impl.summed_by_thread.assign(static_cast<std::size_t>(team), {});
+    impl.gathered.clear();
+    impl.summing_team = team;
+    const bool one_material = n == p.size() && team <= std::numeric_limits<std::uint16_t>::max() &&
+                              std::all_of(p.material.begin(), p.material.end(), [&](MaterialId m) { return m == p.material.front(); });
+    std::vector<std::size_t> chunk_end;
+    for (int t = 0; t < team; ++t) chunk_end.push_back(chunk(list.pair_count(), team, t).second);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t row_begin = list.row_start[k], row_end = list.row_start[k + 1];
+      const std::uint32_t in_begin = impl.incoming_start[k], in_end = impl.incoming_start[k + 1];
+      if (one_material && (row_begin < row_end || in_begin < in_end)) {
+        std::size_t lowest = std::numeric_limits<std::size_t>::max(), highest = 0;
+        if (row_begin < row_end) lowest = row_begin, highest = row_end - 1;
+        if (in_begin < in_end)  // incoming slots are ascending
+          lowest = std::min<std::size_t>(lowest, impl.incoming_slot[in_begin]), highest = std::max<std::size_t>(highest, impl.incoming_slot[in_end - 1]);
+        const auto t = static_cast<std::size_t>(std::upper_bound(chunk_end.begin(), chunk_end.end(), lowest) - chunk_end.begin());
+        if (highest < chunk_end[t]) {
+          impl.summing_thread[k] = static_cast<std::uint16_t>(t);
+          impl.summed_by_thread[t].push_back(static_cast<std::uint32_t>(k));
+          continue;
+        }
+      }
+      impl.gathered.push_back(static_cast<std::uint32_t>(k));
+    }
+  };
+
+  auto rebuild = [&](int team) {
     // The old list, to carry its contacts' history into the new one by the particles' ids.
     const std::vector<std::uint32_t> old_row_start = std::exchange(impl.neighbours.row_start, {});
     const std::vector<std::uint32_t> old_partner = std::exchange(impl.neighbours.partner, {});
@@ -651,6 +698,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     impl.id_at_build = p.id;
     impl.rebuild_needed = false;
     ++rebuilds_;
+    assign_summing(team);
   };
 
   // Bounded bodies move a point of theirs at most |dx| + |dtheta| * (their extent).
@@ -670,7 +718,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
 
   // The particles' displacement since the last rebuild, on their current positions: the test
   // of the step's first force computation (later steps measure it during the drift).
-  auto maybe_rebuild = [&] {
+  auto maybe_rebuild = [&](int team) {
     if (!impl.rebuild_needed) {
       const std::size_t n = p.size();
       double worst = 0.0;
@@ -679,7 +727,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
         for (std::size_t k = 0; k < n; ++k) worst = std::max(worst, (p.position[k] - impl.position_at_build[k]).squaredNorm());
       impl.rebuild_needed = worst > limit_sq || bodies_moved();
     }
-    if (impl.rebuild_needed) rebuild();
+    if (impl.rebuild_needed) rebuild(team);
   };
 
   // Pair slots and wall candidates of thread t of `team` (phase 2, before barrier B).
@@ -693,49 +741,68 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     // in cache, and memory that does not grow with the scene.
     const std::size_t capacity = std::min<std::size_t>(last - first, pair_batch_capacity);
     for (auto& batch : batches) batch.prepare(capacity, stride);
+    const auto me = static_cast<std::uint16_t>(t);
+    for (const std::uint32_t k : impl.summed_by_thread[static_cast<std::size_t>(t)]) {
+      p.force[k] = p.mass[k] * gravity;
+      p.torque[k].setZero();
+    }
     std::size_t active = 0;
+    // A contact's force and torques go to the particles this thread sums, and to the pair
+    // arrays for the gather's.
     auto flush = [&](std::size_t type) {
       Batch& batch = batches[type];
       batch.compute(*impl.pair_table[type]->model, dt, stride);
       for (std::size_t c = 0; c < batch.count; ++c) {
         const std::size_t s = batch.contact[c];
+        const std::size_t i = impl.pair_row[s], j = list.partner[s];
         copy_history(batch.history.data() + c * stride, stride, impl.pair_history.data() + s * stride);
         const Vec3 f = Batch::vector(batch.force, c);
         const Vec3 moment = Batch::vector(batch.normal, c).cross(f);
-        Batch::put(impl.pair_force, s, f);
-        Batch::put(impl.pair_torque_i, s, Batch::vector(batch.torque_i, c) - batch.arm_i[c] * moment);
-        Batch::put(impl.pair_torque_j, s, Batch::vector(batch.torque_j, c) - batch.arm_j[c] * moment);
+        const Vec3 torque_i = Batch::vector(batch.torque_i, c) - batch.arm_i[c] * moment;
+        const Vec3 torque_j = Batch::vector(batch.torque_j, c) - batch.arm_j[c] * moment;
+        const bool sums_i = impl.summing_thread[i] == me, sums_j = impl.summing_thread[j] == me;
+        if (sums_i) p.force[i] += f, p.torque[i] += torque_i;
+        else Batch::put(impl.pair_torque_i, s, torque_i);
+        if (sums_j) p.force[j] -= f, p.torque[j] += torque_j;
+        else Batch::put(impl.pair_torque_j, s, torque_j);
+        if (!(sums_i && sums_j)) Batch::put(impl.pair_force, s, f);
         if (f.squaredNorm() > 0.0 || batch.overlap[c] > 0.0) ++active;
       }
       batch.count = 0;
     };
+    // Raw arrays: the compiler keeps them in registers across the batch writes.
+    const std::uint32_t* row = impl.pair_row.data();
+    const std::uint32_t* partner = list.partner.data();
+    const Vec3* position = p.position.data();
+    const double* radius = p.radius.data();
+    const MaterialId* material = p.material.data();
+    const double* range_of_type = impl.range_by_type.data();
+    std::uint8_t* active_flag = impl.pair_active.data();
     for (std::size_t s = first; s < last; ++s) {
-      const std::size_t i = impl.pair_row[s], j = list.partner[s];
-      const std::size_t type = p.material[i] * n_materials + p.material[j];
-      const PairInteraction& interaction = *impl.pair_table[type];
-      const Vec3 offset = p.position[i] - p.position[j];
+      const std::size_t i = row[s], j = partner[s];
+      const std::size_t type = material[i] * n_materials + material[j];
+      const Vec3 offset = position[i] - position[j];
       const double distance_sq = offset.squaredNorm();
-      const double reach = p.radius[i] + p.radius[j] + interaction.range;
-      double* history = impl.pair_history.data() + s * stride;
+      const double reach = radius[i] + radius[j] + range_of_type[type];
       if (distance_sq >= reach * reach) {
-        if (impl.pair_active[s] != 0) {
-          std::fill(history, history + stride, 0.0);  // the contact ended: forget it
-          impl.pair_active[s] = 0;
+        if (active_flag[s] != 0) {
+          std::fill_n(impl.pair_history.data() + s * stride, stride, 0.0);  // the contact ended: forget it
+          active_flag[s] = 0;
           std::fill_n(impl.pair_force.data() + 3 * s, 3, 0.0);
           std::fill_n(impl.pair_torque_i.data() + 3 * s, 3, 0.0);
           std::fill_n(impl.pair_torque_j.data() + 3 * s, 3, 0.0);
         }
         continue;
       }
-      impl.pair_active[s] = 1;
+      active_flag[s] = 1;
       const double distance = std::sqrt(distance_sq);
       const Vec3 normal = distance > 0.0 ? Vec3(offset * (1.0 / distance)) : Vec3::UnitZ();
-      const double overlap = p.radius[i] + p.radius[j] - distance;
-      const double arm_i = p.radius[i] - 0.5 * overlap, arm_j = p.radius[j] - 0.5 * overlap;
+      const double overlap = radius[i] + radius[j] - distance;
+      const double arm_i = radius[i] - 0.5 * overlap, arm_j = radius[j] - 0.5 * overlap;
       const Vec3 relative = p.velocity[i] - p.velocity[j] - (arm_i * p.angular_velocity[i] + arm_j * p.angular_velocity[j]).cross(normal);
       batches[type].add(static_cast<std::uint32_t>(s), overlap, normal, relative, p.angular_velocity[i], p.angular_velocity[j],
-                        p.radius[i], p.radius[j], effective(p.radius[i], p.radius[j]), effective(p.mass[i], p.mass[j]), arm_i,
-                        arm_j, history, stride);
+                        radius[i], radius[j], effective(radius[i], radius[j]), effective(p.mass[i], p.mass[j]), arm_i, arm_j,
+                        impl.pair_history.data() + s * stride, stride);
       if (batches[type].count == capacity) flush(type);
     }
     for (std::size_t type = 0; type < batches.size(); ++type)
@@ -768,23 +835,31 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     }
   };
 
-  // Each particle sums its own pair forces, outgoing then incoming, in slot order (phase 3).
+  // The particles no thread summed while computing (impl.gathered[begin, end)) sum their pair
+  // forces from the pair arrays, in slot order as a summing thread does (phase 3): the incoming
+  // slots before the particle's own row, the row, the incoming slots after it.
   auto gather = [&](std::size_t begin, std::size_t end) {
     const auto& list = impl.neighbours;
-    const Vec3 g = gravity;
-    for (std::size_t i = begin; i < end; ++i) {
-      Vec3 force = p.mass[i] * g, torque = Vec3::Zero();
+    for (std::size_t u = begin; u < end; ++u) {
+      const std::uint32_t i = impl.gathered[u];
+      Vec3 force = p.mass[i] * gravity, torque = Vec3::Zero();
+      std::uint32_t in = impl.incoming_start[i];
+      const std::uint32_t in_end = impl.incoming_start[i + 1];
+      auto add_incoming_before = [&](std::uint32_t limit) {
+        for (; in < in_end && impl.incoming_slot[in] < limit; ++in) {
+          const std::uint32_t s = impl.incoming_slot[in];
+          if (impl.pair_active[s] == 0) continue;
+          force -= Batch::vector(impl.pair_force, s);
+          torque += Batch::vector(impl.pair_torque_j, s);
+        }
+      };
+      add_incoming_before(list.row_start[i]);
       for (std::uint32_t s = list.row_start[i]; s < list.row_start[i + 1]; ++s) {
         if (impl.pair_active[s] == 0) continue;
         force += Batch::vector(impl.pair_force, s);
         torque += Batch::vector(impl.pair_torque_i, s);
       }
-      for (std::uint32_t k = impl.incoming_start[i]; k < impl.incoming_start[i + 1]; ++k) {
-        const std::uint32_t s = impl.incoming_slot[k];
-        if (impl.pair_active[s] == 0) continue;
-        force -= Batch::vector(impl.pair_force, s);
-        torque += Batch::vector(impl.pair_torque_j, s);
-      }
+      add_incoming_before(std::numeric_limits<std::uint32_t>::max());
       p.force[i] = force;
       p.torque[i] = torque;
     }
@@ -908,16 +983,21 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
   };
   StepBarrier barrier;
 
+  const int summing_team = impl.summing_team;  // read once: every thread tests the same value
 #pragma omp parallel num_threads(threads)
   {
     const int t = thread_index(), team = team_size();
     auto sync = [&](SpinPolicy& policy) { barrier.wait(team, policy); };
+    if (summing_team != team) {  // a team of another size than the last: who sums what changes
+      if (t == 0) assign_summing(team);
+      sync(impl.serial_spin);
+    }
     auto forces = [&] {
       if (t == 0) impl.gather_next.store(0, std::memory_order_relaxed);
       pair_forces_and_detection(t, team);
       sync(impl.phase_spin);  // B
       if (t == 0) guarded(failed_c, [&] { wall_contacts(team); });
-      const std::size_t n = p.size();
+      const std::size_t n = impl.gathered.size();
       constexpr std::size_t block = 512;
       for (std::size_t begin = impl.gather_next.fetch_add(block, std::memory_order_relaxed); begin < n;
            begin = impl.gather_next.fetch_add(block, std::memory_order_relaxed))
@@ -938,7 +1018,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     for (std::uint64_t step = 0; step < steps; ++step) {
       if (!impl.forces_valid) {
         // The first step (or the first after particles were added): forces at the start.
-        if (t == 0) guarded(failed_start, maybe_rebuild);
+        if (t == 0) guarded(failed_start, [&] { maybe_rebuild(team); });
         sync(impl.serial_spin);
         if ((failed = failed_start)) break;
         forces();
@@ -993,7 +1073,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
             }
             // Nothing was added unless a rebuild is due, so the drift's displacement holds.
             if (!impl.rebuild_needed) impl.rebuild_needed = worst > limit_sq || moved;
-            if (impl.rebuild_needed) rebuild();
+            if (impl.rebuild_needed) rebuild(team);
           });
         sync(impl.serial_spin);  // S
         if ((failed = failed_s)) break;

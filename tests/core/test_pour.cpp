@@ -139,3 +139,39 @@ TEST_SUITE("particle sorting") {
     CHECK(sorted == plain);
   }
 }
+
+TEST_SUITE("force summation") {
+  // A thread that computes every contact of a particle adds them to it as it goes; the others'
+  // are gathered from the pair arrays afterwards (always, with several particle materials).
+  // Both add in slot order, so a bed of one material and the same bed split into two identical
+  // materials settle the same bit for bit, on one thread (all summed as computed) and on two
+  // (the particles near the threads' boundary gathered).
+  TEST_CASE("forces summed as computed and gathered forces agree bit for bit") {
+    auto settle = [](bool two_materials, int threads, bool sort) {
+      tilth::testing::SoilWorld world({"hertz_mindlin", {}}, 0.5, 0.5, 0.05);
+      auto& sim = *world.simulation;
+      sim.settings().gravity = tilth::Vec3(0.0, 0.0, -9.81);
+      sim.settings().threads = threads;
+      sim.settings().sort_particles = sort;
+      world.add_plane({0.0, 0.0, 0.0}, {0.0, 0.0, 1.0});
+      const double r = 1e-3;
+      std::size_t k = 0;
+      for (int z = 0; z < 6; ++z)
+        for (int y = 0; y < 8; ++y)
+          for (int x = 0; x < 8; ++x, ++k) {
+            const tilth::Vec3 at(2.1 * r * x + 0.3 * r * (z % 2), 2.1 * r * y + 0.2 * r * (z % 3), r + 2.05 * r * z);
+            sim.add_particle(at, r, two_materials && k % 2 == 1 ? world.wall : world.soil);
+          }
+      for (int step = 0; step < 1500; ++step) sim.step();
+      CHECK(sim.contact_count() > 100);
+      return sim.particles().position;
+    };
+    const auto one_material = settle(false, 1, false);
+    CHECK(settle(true, 1, false) == one_material);
+    CHECK(settle(false, 2, false) == one_material);
+    CHECK(settle(true, 2, false) == one_material);
+    const auto sorted = settle(false, 1, true);
+    CHECK(settle(true, 2, true) == sorted);
+    CHECK(settle(false, 2, true) == sorted);
+  }
+}
