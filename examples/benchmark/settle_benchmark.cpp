@@ -116,7 +116,8 @@ int main(int argc, char** argv) try {
   settings.sort_particles = true;
   const auto soil = simulation.add_material({"soil", 2610.0, 1.15e7, 0.41});
   tilth::Parameters parameters;
-  parameters.set("restitution", 0.522).set("friction", 0.6).set("rolling_friction", 0.04);
+  // LIGGGHTS' cdt convention (R*, relative angular velocity), as the peers' decks run it.
+  parameters.set("restitution", 0.522).set("friction", 0.6).set("rolling_friction", 0.04).set("rolling_model", std::string("cdt"));
   const std::string model = o.model == "hm" ? "hertz_mindlin" : "jkr";
   if (o.model == "jkr") parameters.set("surface_energy", o.surface_energy);
   simulation.set_interaction(soil, soil, model, parameters);

@@ -16,6 +16,10 @@
 //     Rotter & Ooi, Powder Technol. 206 (2011) 269 (model type C), in place of the constant
 //     torque, with k_n = S_n and M^m = mu_r R* |F_n| (F_n elastic); equations in
 //     tilth/plugin/hertzian.hpp (epsd_rolling_torque, RollingInertia).
+//   rolling_model = "cdt": LIGGGHTS' constant directional torque (rolling_model_cdt.h), for
+//     comparisons with LIGGGHTS: tau_i = -tau_j = -mu_r |F_n| R* (w - (w.n) n)/|w| with
+//     w = omega_i - omega_j, so for equal spheres half the torque above and no resistance to
+//     twisting (hertzian.hpp, cdt_rolling_torque).
 //   liquid_bridge_volume_ratio > 0: a capillary bridge (Willett et al., Langmuir 16 (2000) 9396;
 //     rupture at (1 + theta/2) V^(1/3), Lian et al., J. Colloid Interface Sci. 161 (1993) 138),
 //     with hysteresis; for the soil–wall pair V = ratio V_sphere. Equations in hertzian.hpp
@@ -114,6 +118,10 @@ class HertzMindlin final : public abi::ContactModel {
       // S_n = 2 E* sqrt(R* delta): the contact radius is sqrt(R* delta).
       plugin::hertzian_epsd_rolling(rolling_, youngs_, root, f_elastic, rolling_inertia_(c.radius_i, c.radius_j, c.effective_mass), c,
                                     history + rolling_slot_, out);
+    } else if (rolling_.cdt()) {
+      if (rolling_friction_ > 0.0)
+        plugin::cdt_rolling_torque(rolling_friction_, f_elastic, c.effective_radius, n, c.angular_velocity_i, c.angular_velocity_j,
+                                   out.torque_i, out.torque_j);
     } else if (rolling_friction_ > 0.0) {
       plugin::constant_rolling_torque(rolling_friction_, f_elastic, c.radius_i, c.angular_velocity_i, out.torque_i);
       if (c.radius_j > 0.0) plugin::constant_rolling_torque(rolling_friction_, f_elastic, c.radius_j, c.angular_velocity_j, out.torque_j);

@@ -62,6 +62,9 @@
 //   M^m = mu_r R* |F_JKR| (the same magnitude of the elastic force as the constant torque uses).
 //   Equations in tilth/plugin/hertzian.hpp (epsd_rolling_torque, RollingInertia).
 //
+// rolling_model = "cdt": LIGGGHTS' constant directional torque, as in Hertz–Mindlin
+//   (hertzian.hpp, cdt_rolling_torque), with |F_JKR|.
+//
 // plasticity_ratio lambda in (0, 1): a plastic offset of the overlap, in the manner of the
 //   hysteretic loading/unloading laws of O. R. Walton, R. L. Braun, J. Rheol. 30 (1986) 949-980
 //   and of the plasticity ratio of the Edinburgh elasto-plastic adhesion model (EEPA), S. C.
@@ -404,6 +407,10 @@ class Jkr final : public abi::ContactModel {
       // S_n = 2 E* a with the JKR contact radius a; the limit uses |F_JKR|.
       plugin::hertzian_epsd_rolling(rolling_, youngs_, a, f_elastic, rolling_inertia_(c.radius_i, c.radius_j, c.effective_mass), c,
                                     history + rolling_slot_, out);
+    } else if (rolling_.cdt()) {
+      if (rolling_friction_ > 0.0)
+        plugin::cdt_rolling_torque(rolling_friction_, std::abs(f_elastic), c.effective_radius, n, c.angular_velocity_i,
+                                   c.angular_velocity_j, out.torque_i, out.torque_j);
     } else if (rolling_friction_ > 0.0) {
       const double magnitude = std::abs(f_elastic);
       plugin::constant_rolling_torque(rolling_friction_, magnitude, c.radius_i, c.angular_velocity_i, out.torque_i);

@@ -58,6 +58,26 @@ inline void constant_rolling_torque(double rolling_friction, double normal_force
   for (int k = 0; k < 3; ++k) torque[k] = scale * omega[k];
 }
 
+// LIGGGHTS' constant directional torque (`rolling_friction cdt`, rolling_model_cdt.h): from the
+// relative angular velocity w_i - w_j, with R* (a wall: R_i) and the twisting part about n
+// removed; -tau on i, +tau on j. For equal spheres half of the EDEM torque above, and zero
+// when the two bodies turn together.
+inline void cdt_rolling_torque(double rolling_friction, double normal_force_magnitude, double effective_radius,
+                               const double n[3], const double omega_i[3], const double omega_j[3], double* torque_i,
+                               double* torque_j) noexcept {
+  double w[3];
+  for (int k = 0; k < 3; ++k) w[k] = omega_i[k] - omega_j[k];
+  const double norm = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+  if (!(norm > 0.0)) return;
+  const double scale = rolling_friction * normal_force_magnitude * effective_radius / norm;
+  const double along_n = scale * (w[0] * n[0] + w[1] * n[1] + w[2] * n[2]);
+  for (int k = 0; k < 3; ++k) {
+    const double t = scale * w[k] - along_n * n[k];
+    torque_i[k] = -t;
+    torque_j[k] = t;
+  }
+}
+
 // Rotates a vector stored in a contact's history into the current tangent plane (normal to the
 // unit `n`), keeping its length: the same rotation TangentialSpring applies to delta_t, for
 // other per-contact springs (the rolling spring torque).
@@ -99,7 +119,7 @@ inline void rotate_into_tangent_plane(const double n[3], double* v) noexcept {
 //     receives it through the core's body torque).
 // The batch gives m* but not m_i and m_j; they follow from m*, the radii and the two materials'
 // densities (RollingInertia below), exactly for spheres of density rho V.
-enum class RollingModel { constant, epsd };
+enum class RollingModel { constant, epsd, cdt };
 
 struct RollingParameters {
   RollingModel model = RollingModel::constant;
@@ -108,12 +128,13 @@ struct RollingParameters {
   double damping_ratio = 0.3;      // eta_r = C_r / (2 sqrt(I_r k_r)) (-)
 
   [[nodiscard]] bool epsd() const noexcept { return model == RollingModel::epsd; }
+  [[nodiscard]] bool cdt() const noexcept { return model == RollingModel::cdt; }
 };
 
 // The names read_rolling_parameters accepts, for ParameterReader::finish's message.
 inline constexpr const char* rolling_parameter_names = "rolling_friction, rolling_model, rolling_stiffness_factor, rolling_damping_ratio";
 
-// rolling_friction (default 0), rolling_model ("constant", the default, or "epsd"),
+// rolling_friction (default 0), rolling_model ("constant", the default, "epsd" or "cdt"),
 // rolling_stiffness_factor (> 0, default 2.25), rolling_damping_ratio (>= 0, default 0.3). The
 // last two are read (and checked) with either model but only act with "epsd", so a study can
 // switch the model without editing the other entries.
@@ -126,12 +147,14 @@ inline RollingParameters read_rolling_parameters(ParameterReader& parameters) {
     try {
       name = parameters.text("rolling_model");
     } catch (const ParameterError&) {  // given, but as a number
-      throw ParameterError("parameter 'rolling_model' is a text: constant or epsd");
+      throw ParameterError("parameter 'rolling_model' is a text: constant, epsd or cdt");
     }
     if (name == "epsd")
       rolling.model = RollingModel::epsd;
+    else if (name == "cdt")
+      rolling.model = RollingModel::cdt;
     else if (name != "constant")
-      throw ParameterError("parameter 'rolling_model': '" + name + "' is not a rolling model (accepted: constant, epsd)");
+      throw ParameterError("parameter 'rolling_model': '" + name + "' is not a rolling model (accepted: constant, epsd, cdt)");
   }
   rolling.stiffness_factor = parameters.number_or("rolling_stiffness_factor", 2.25, std::numeric_limits<double>::min(), huge);
   rolling.damping_ratio = parameters.number_or("rolling_damping_ratio", 0.3, 0.0, huge);
