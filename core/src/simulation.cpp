@@ -292,6 +292,7 @@ struct Simulation::Impl {
   // arrays after barrier B. Both add in slot order, so results do not depend on which.
   std::vector<std::uint16_t> summing_thread;
   std::vector<std::vector<std::uint32_t>> summed_by_thread;  // [thread] the particles it sums
+  std::vector<std::size_t> slot_chunk_end;  // [thread] end of its slots (the first begins at 0)
   std::vector<std::uint32_t> gathered;
   int summing_team = 0;  // team size the assignment is for; 0 before the first
   std::vector<Vec3> position_at_build;
@@ -580,8 +581,20 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     impl.summing_team = team;
     const bool one_material = n == p.size() && team <= std::numeric_limits<std::uint16_t>::max() &&
                               std::all_of(p.material.begin(), p.material.end(), [&](MaterialId m) { return m == p.material.front(); });
-    std::vector<std::size_t> chunk_end;
-    for (int t = 0; t < team; ++t) chunk_end.push_back(chunk(list.pair_count(), team, t).second);
+    // Each thread's slots end where it has its share of the work: a pair in contact (its
+    // history carried over) costs several times one only tested for distance, and where
+    // particles are still arriving contacts cluster in part of the slots.
+    constexpr std::uint64_t contact_cost = 6;
+    const std::size_t pairs = list.pair_count();
+    std::uint64_t total = 0;
+    for (std::size_t s = 0; s < pairs; ++s) total += 1 + contact_cost * impl.pair_active[s];
+    auto& chunk_end = impl.slot_chunk_end;
+    chunk_end.assign(static_cast<std::size_t>(team), pairs);
+    std::uint64_t done = 0;
+    for (std::size_t s = 0, t = 0; s < pairs && t + 1 < chunk_end.size(); ++s) {
+      done += 1 + contact_cost * impl.pair_active[s];
+      while (t + 1 < chunk_end.size() && done * static_cast<std::uint64_t>(team) >= total * (t + 1)) chunk_end[t++] = s + 1;
+    }
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t row_begin = list.row_start[k], row_end = list.row_start[k + 1];
       const std::uint32_t in_begin = impl.incoming_start[k], in_end = impl.incoming_start[k + 1];
@@ -733,9 +746,9 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
   // Pair slots and wall candidates of thread t of `team` (phase 2, before barrier B).
   auto pair_forces_and_detection = [&](int t, int team) {
     const auto& list = impl.neighbours;
-    const std::size_t pairs = list.pair_count();
     // Each contact is computed on its own, so the result does not depend on the split.
-    const auto [first, last] = chunk(pairs, team, t);
+    const std::size_t first = t == 0 ? 0 : impl.slot_chunk_end[static_cast<std::size_t>(t) - 1];
+    const std::size_t last = impl.slot_chunk_end[static_cast<std::size_t>(t)];
     auto& batches = impl.pair_batches[static_cast<std::size_t>(t)];
     // Batches hold a few hundred contacts: computed and scattered while their buffers are still
     // in cache, and memory that does not grow with the scene.
