@@ -109,17 +109,8 @@ TEST_SUITE("rolling_cdt") {
         if (model == "jkr") extra.set("surface_energy", 0.0);
         SoilWorld world({model, extra}, 0.5, 0.6, mu_r);
         settle_on_plane(world);
-        auto& sim = *world.simulation;
-        auto& p = sim.particles();
-        const double speed = 0.3, arm = p.position[0].z();  // the core's arm R - delta
-        p.velocity[0] = Vec3(speed, 0, 0);
-        p.angular_velocity[0] = Vec3(0, speed / arm, 0);
-        for (int k = 0; k < 500; ++k) sim.step();
-        const double v1 = p.velocity[0].x(), t1 = sim.time();
-        for (int k = 0; k < 2000; ++k) sim.step();
-        const double v2 = p.velocity[0].x(), t2 = sim.time();
-        REQUIRE(v2 > 0.0);
-        const double measured = -(v2 - v1) / (t2 - t1), expected = 5.0 / 7.0 * mu_r * g;
+        const double measured = tilth::testing::rolling_deceleration(*world.simulation), expected = 5.0 / 7.0 * mu_r * g;
+        REQUIRE(std::isfinite(measured));
         MESSAGE(fmt::format("{} cdt mu_r {}: deceleration {:.6f} m/s^2, (5/7) mu_r g = {:.6f}", model, mu_r, measured, expected));
         CHECK(measured == doctest::Approx(expected).epsilon(0.01));
       }

@@ -208,17 +208,8 @@ TEST_SUITE("rolling_epsd") {
         CAPTURE(mu_r);
         SoilWorld world(c.model, 0.5, 0.6, mu_r);
         settle(world, 0.04);
-        auto& sim = *world.simulation;
-        auto& p = sim.particles();
-        const double speed = 0.3, arm = p.position[0].z();  // the core's arm R - delta
-        p.velocity[0] = Vec3(speed, 0, 0);
-        p.angular_velocity[0] = Vec3(0, speed / arm, 0);
-        for (int k = 0; k < 500; ++k) sim.step();
-        const double v1 = p.velocity[0].x(), t1 = sim.time();
-        for (int k = 0; k < 2000; ++k) sim.step();
-        const double v2 = p.velocity[0].x(), t2 = sim.time();
-        REQUIRE(v2 > 0.0);
-        const double measured = -(v2 - v1) / (t2 - t1), expected = 5.0 / 7.0 * mu_r * g;
+        const double measured = tilth::testing::rolling_deceleration(*world.simulation), expected = 5.0 / 7.0 * mu_r * g;
+        REQUIRE(std::isfinite(measured));
         MESSAGE(fmt::format("{} gamma {} mu_r {}: deceleration {:.6f} m/s^2, (5/7) mu_r g = {:.6f}, error {:+.3f} %", c.model.name,
                             c.surface_energy, mu_r, measured, expected, 100.0 * (measured / expected - 1.0)));
         CHECK(measured == doctest::Approx(expected).epsilon(0.01));

@@ -57,4 +57,19 @@ struct SoilWorld {
 
 inline double rayleigh_time_of_seed_soil(double radius) { return rayleigh_time(seed_soil(), radius); }
 
+// Sets the sphere in slot 0, resting on a plane z = 0, rolling along +x at 0.3 m/s without
+// slip, and returns its deceleration (m/s^2) between steps 500 and 2,500, or NaN when it has
+// stopped by then (the closed form (5/7) mu_r g of a constant rolling torque needs it moving).
+inline double rolling_deceleration(Simulation& sim) {
+  auto& p = sim.particles();
+  const double speed = 0.3, arm = p.position[0].z();  // the core's arm R - delta
+  p.velocity[0] = Vec3(speed, 0, 0);
+  p.angular_velocity[0] = Vec3(0, speed / arm, 0);
+  for (int k = 0; k < 500; ++k) sim.step();
+  const double v1 = p.velocity[0].x(), t1 = sim.time();
+  for (int k = 0; k < 2000; ++k) sim.step();
+  const double v2 = p.velocity[0].x(), t2 = sim.time();
+  return v2 > 0.0 ? -(v2 - v1) / (t2 - t1) : std::nan("");
+}
+
 }  // namespace tilth::testing
