@@ -39,7 +39,6 @@ struct PairInteraction {
   Parameters parameters;
   std::shared_ptr<abi::ContactModel> model;
   std::size_t history_slots = 0;
-  double range = 0.0;  // m, for the largest effective radius in the world
 };
 
 // Copies a contact's few history doubles; a plain loop, as memmove calls cost more than the copy.
@@ -270,7 +269,7 @@ struct WallApplied {
 
 struct Simulation::Impl {
   std::vector<std::optional<PairInteraction>> pair_table;  // [a * materials + b]
-  std::vector<double> range_by_type;  // m, pair_table[type]->range, read in the pair loop
+  std::vector<double> range_by_type;  // m, [type] how far the pair's model reaches, for the largest radius
   std::size_t material_count = 0;
   std::vector<Source> sources;
   std::vector<std::shared_ptr<Observer>> observers;
@@ -337,11 +336,11 @@ struct Simulation::Impl {
     for (std::size_t type = 0; type < pair_table.size(); ++type) {
       auto& entry = pair_table[type];
       if (!entry) continue;
-      entry->range = entry->model->interaction_range(largest_radius);
-      if (!(entry->range >= 0.0) || !std::isfinite(entry->range))
+      const double range = entry->model->interaction_range(largest_radius);
+      if (!(range >= 0.0) || !std::isfinite(range))
         throw Error(fmt::format("contact model '{}' declares an invalid interaction range", entry->model_name));
-      max_range = std::max(max_range, entry->range);
-      range_by_type[type] = entry->range;
+      max_range = std::max(max_range, range);
+      range_by_type[type] = range;
     }
     range_radius = largest_radius;
   }
@@ -378,7 +377,7 @@ void Simulation::set_interaction(MaterialId a, MaterialId b, const std::string& 
   if (initialised_) throw Error("interactions must be set before the first step");
   if (a >= materials_.size() || b >= materials_.size()) throw Error("set_interaction: material id out of range");
   const abi::PairSetup setup{materials_[a].properties(), materials_[b].properties(), parameters.view()};
-  PairInteraction interaction{model, parameters, host_->create_contact_model(model, setup), 0, 0.0};
+  PairInteraction interaction{model, parameters, host_->create_contact_model(model, setup), 0};
   interaction.history_slots = interaction.model->history_slots();
   const std::size_t n = materials_.size();
   impl_->pair_table[a * n + b] = interaction;
@@ -555,7 +554,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
 
   // Reach (m) of a body's contacts with particles: the largest sphere plus the model's range.
   auto body_reach = [&](const GeometryBody& body, std::size_t k) {
-    return p.radius[k] + impl.pair_table[p.material[k] * n_materials + body.material]->range;
+    return p.radius[k] + impl.range_by_type[p.material[k] * n_materials + body.material];
   };
   auto body_moves = [](const GeometryBody& body) {
     return body.dynamics.has_value() || body.velocity.squaredNorm() > 0.0 || body.angular_velocity.squaredNorm() > 0.0;
@@ -836,7 +835,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       for (std::size_t c = c_begin; c < c_end; ++c) {
         const std::size_t k = candidates[c];
         const Vec3 local = to_local * (p.position[k] - body.position);
-        const double range = impl.pair_table[p.material[k] * n_materials + body.material]->range;
+        const double range = impl.range_by_type[p.material[k] * n_materials + body.material];
         std::size_t count = body.shape->find_contacts(local.data(), p.radius[k], range, found.data(), found.size());
         if (count > found.size()) {
           found.resize(count);
