@@ -11,6 +11,7 @@
 
 #include "tilth_calibrate/diagnosis.hpp"
 #include "tilth_calibrate/errors.hpp"
+#include "tilth_calibrate/random.hpp"
 #include "tilth_calibrate/standin_simulator.hpp"
 #include "tilth_calibrate/twin.hpp"
 
@@ -27,7 +28,7 @@ std::vector<Measurement> measure(StandInSimulator& simulator, const ModelSpec& t
   const auto sd = twin_measurement_sd(simulator, options);
   Eigen::MatrixXd x(1, static_cast<Eigen::Index>(point.size()));
   for (std::size_t j = 0; j < point.size(); ++j) x(0, static_cast<Eigen::Index>(j)) = point[j];
-  const Eigen::MatrixXd y = simulator.simulate(truth, x, seed, "truth");
+  const Eigen::MatrixXd y = simulator.simulate(truth, x, seed, "truth").value;
   std::vector<Measurement> m;
   const auto ids = simulator.observables();
   for (std::size_t k = 0; k < ids.size(); ++k) m.push_back({ids[k], y(0, static_cast<Eigen::Index>(k)), sd[k], 1});
@@ -231,8 +232,8 @@ class TwinLookalikes final : public Simulator {
   std::vector<Effect> effects() const override {
     return {{"alpha", "", {{"pa", 0.0, 1.0, "1", 0.0}}}, {"beta", "", {{"pb", 0.0, 1.0, "1", 0.0}}}};
   }
-  Eigen::MatrixXd simulate(const ModelSpec& model, const Eigen::MatrixXd& points, std::uint64_t, const std::string&) override {
-    Eigen::MatrixXd out(points.rows(), 4);
+  RunOutputs simulate(const ModelSpec& model, const Eigen::MatrixXd& points, std::uint64_t, const std::string&) override {
+    RunOutputs out(points.rows(), 4);
     for (Eigen::Index i = 0; i < points.rows(); ++i) {
       const double t1 = points(i, 0), t2 = points(i, 1);
       double y1 = t1, y2 = t2, y4 = t1 + t2, y3 = 0.0;
@@ -243,7 +244,7 @@ class TwinLookalikes final : public Simulator {
         y4 += -phi;  // both effects lower y4 relative to t1 + t2
         y3 += model.effects[e] == "alpha" ? phi : -phi;
       }
-      out.row(i) << y1, y2, y4, y3;
+      out.value.row(i) << y1, y2, y4, y3;
     }
     return out;
   }
@@ -271,6 +272,82 @@ TEST_SUITE("diagnosis") {
       CHECK(i.observable == "b[h=1]/y3");
       CHECK(i.separation > 3.0);
     }
+  }
+}
+
+namespace {
+
+// A rig with a limit, like the tilting plate: y2 (an angle) is reported as a lower bound 60
+// once it would exceed 60. The effect "rough" raises y2 a lot and y3 a little; "soft" moves y3
+// only. Seed noise 0.3 on y2, 0.01 on the others.
+class LimitedRig : public Simulator {
+ public:
+  static constexpr double limit = 60.0;
+  std::string describe() const override { return "a rig that stops at 60"; }
+  std::vector<ObservableId> observables() const override {
+    return {{"a", "", "y1", "1"}, {"slope", "", "y2", "deg"}, {"a", "", "y3", "1"}};
+  }
+  std::vector<Parameter> calibration_parameters() const override { return {{"t", 0.0, 1.0, "1"}}; }
+  std::vector<Effect> effects() const override {
+    return {{"rough", "", {{"pr", 0.0, 1.0, "1", 0.0}}}, {"soft", "", {{"ps", 0.0, 1.0, "1", 0.0}}}};
+  }
+  static double angle(double t, double rough) { return 30.0 + 10.0 * t + 40.0 * rough; }
+  RunOutputs simulate(const ModelSpec& model, const Eigen::MatrixXd& points, std::uint64_t seed, const std::string&) override {
+    RunOutputs out(points.rows(), 3);
+    for (Eigen::Index i = 0; i < points.rows(); ++i) {
+      SeededRandom random(seed + static_cast<std::uint64_t>(i));
+      const double t = points(i, 0);
+      double rough = 0.0, soft = 0.0;
+      for (std::size_t e = 0; e < model.effects.size(); ++e) (model.effects[e] == "rough" ? rough : soft) = points(i, 1 + static_cast<Eigen::Index>(e));
+      const double y2 = angle(t, rough) + 0.3 * (random.uniform() - 0.5) * 3.46;
+      out.value(i, 0) = t + 0.01 * (random.uniform() - 0.5) * 3.46;
+      out.value(i, 1) = std::min(y2, limit);
+      out.lower_bound(i, 1) = y2 > limit;
+      out.value(i, 2) = 1.0 + 0.5 * t + 0.2 * rough + soft + 0.01 * (random.uniform() - 0.5) * 3.46;
+    }
+    return out;
+  }
+};
+
+}  // namespace
+
+TEST_SUITE("diagnosis") {
+  TEST_CASE("censored outputs: the emulator climbs past the rig's limit instead of flattening at it") {
+    LimitedRig rig;
+    EmulatorSet emulators(rig, quick());
+    const ModelEmulator& rough = emulators.get(ModelSpec{{"rough"}});
+    // At t = 1, rough = 1 the rig's angle would be 80: every run there says only "> 60".
+    Eigen::VectorXd corner(2);
+    corner << 1.0, 1.0;
+    const double predicted = rough.predict(corner).mean(1);
+    INFO("predicted ", predicted);
+    CHECK(predicted > 66.0);
+    // Below the limit the surface is the uncensored one.
+    Eigen::VectorXd low(2);
+    low << 0.5, 0.2;
+    CHECK(rough.predict(low).mean(1) == doctest::Approx(LimitedRig::angle(0.5, 0.2)).epsilon(0.03));
+  }
+
+  TEST_CASE("censored measurements: a bound the baseline cannot reach names the effect; one it exceeds costs nothing") {
+    LimitedRig rig;
+    DiagnosisOptions options = quick();
+    EmulatorSet emulators(rig, options);
+    const auto ids = rig.observables();
+    // Truth t = 0.5, rough = 0.8: y2 would be 67, so the rig reports "> 60".
+    const std::vector<Measurement> rough{{ids[0], 0.5, 0.02, 1}, {ids[1], 60.0, 1.0, 1, true}, {ids[2], 1.41, 0.02, 1}};
+    const auto d = diagnose(emulators, rough, options);
+    INFO(d.verdict.explanation);
+    CHECK(d.verdict.kind == "effect");
+    CHECK(d.verdict.effects == std::vector<std::string>{"rough"});
+    CHECK(d.baseline.z[1] > 5.0);          // the baseline's best angle is about 35, far below the bound
+    CHECK(d.chosen.z[1] == 0.0);           // the rough model's prediction clears it
+    CHECK(d.chosen.predicted[1] > 60.0);
+    // No effect: t = 0.5 gives 35; "> 32" is consistent and must neither mislead nor inflate the gap.
+    const std::vector<Measurement> plain{{ids[0], 0.5, 0.02, 1}, {ids[1], 32.0, 1.0, 1, true}, {ids[2], 1.25, 0.02, 1}};
+    const auto none = diagnose(emulators, plain, options);
+    INFO(none.verdict.explanation);
+    CHECK(none.verdict.kind == "no-effect-needed");
+    CHECK(none.baseline.z[1] == 0.0);
   }
 }
 

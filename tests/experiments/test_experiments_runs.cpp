@@ -3,6 +3,7 @@
 // the same seed gives the same observables; the command line writes the observable file.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -132,17 +133,33 @@ TEST_SUITE("experiments") {
     CHECK(std::filesystem::file_size(out / "slope_trace.csv") > 0);
   }
 
-  TEST_CASE("slope-friction: a lump that never slides is reported") {
-    CHECK_THROWS_WITH_AS(ex::run_experiment("slope-friction",
-                                            ex::ParameterSet()
-                                                .set("lump_particles", 30.0)
-                                                .set("steel_friction", 0.9)
-                                                .set("steel_rolling_friction", 0.9)
-                                                .set("initial_angle", 20.0)
-                                                .set("max_angle", 22.0)
-                                                .set("tilt_rate", 20.0),
-                                            1, quiet()),
-                         doctest::Contains("did not slide before the plate reached max_angle = 22 deg"), tilth::Error);
+  TEST_CASE("slope-friction: a lump that never slides is reported as a lower bound") {
+    const auto result = ex::run_experiment("slope-friction",
+                                           ex::ParameterSet()
+                                               .set("lump_particles", 30.0)
+                                               .set("steel_friction", 0.9)
+                                               .set("steel_rolling_friction", 0.9)
+                                               .set("initial_angle", 20.0)
+                                               .set("max_angle", 22.0)
+                                               .set("tilt_rate", 20.0),
+                                           1, quiet());
+    const auto* angle = result.record.find("sliding_angle");
+    REQUIRE(angle != nullptr);
+    CHECK(angle->estimate.lower_bound);
+    CHECK(angle->estimate.value == 22.0);
+    CHECK(result.record.find("static_friction")->estimate.lower_bound);
+    CHECK(result.record.run->stop_reason == "max_angle");
+    const bool noted = std::any_of(result.notes.begin(), result.notes.end(),
+                                   [](const std::string& n) { return n.find("did not slide before the plate reached max_angle = 22 deg") != std::string::npos; });
+    CHECK(noted);
+    // The bound survives the observable file and the mean over repeats.
+    ex::ObservableFile file;
+    file.source = "simulation";
+    file.records.push_back(result.record);
+    const auto text = ex::format_observable_file(file);
+    CHECK(text.find("bound: lower") != std::string::npos);
+    const auto back = ex::parse_observable_file(text, "censored.yaml");
+    CHECK(back.records.at(0).find("sliding_angle")->estimate.lower_bound);
   }
 
   TEST_CASE("bad parameters fail before anything runs") {

@@ -98,8 +98,12 @@ ObservableRecord combine_repeats(const std::vector<ExperimentResult>& results) {
       if (!units.count(o.name)) names.push_back(o.name), units[o.name] = o.unit;
   for (const auto& name : names) {
     std::vector<double> values;
+    bool lower_bound = false;  // one censored repeat makes the mean a lower bound
     for (const auto& r : results)
-      if (const Observable* o = r.record.find(name)) values.push_back(o->estimate.value);
+      if (const Observable* o = r.record.find(name)) {
+        values.push_back(o->estimate.value);
+        lower_bound = lower_bound || o->estimate.lower_bound;
+      }
     double mean = 0.0;
     for (double v : values) mean += v;
     mean /= static_cast<double>(values.size());
@@ -109,7 +113,7 @@ ObservableRecord combine_repeats(const std::vector<ExperimentResult>& results) {
       for (double v : values) sum += (v - mean) * (v - mean);
       sd = std::sqrt(sum / static_cast<double>(values.size() - 1));
     }
-    combined.observables.push_back({name, {mean, sd, static_cast<int>(values.size())}, units[name]});
+    combined.observables.push_back({name, {mean, sd, static_cast<int>(values.size()), lower_bound}, units[name]});
   }
   return combined;
 }

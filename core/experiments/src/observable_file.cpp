@@ -176,7 +176,7 @@ class Reader {
   }
 
   Observable observable(const std::string& name, const YAML::Node& node, const std::string& key) const {
-    check_keys(node, key, {"value", "sd", "n", "unit"}, {"value", "sd", "n", "unit"});
+    check_keys(node, key, {"value", "sd", "n", "unit", "bound"}, {"value", "sd", "n", "unit"});
     Observable o;
     o.name = name;
     o.estimate.value = number(node["value"], key + ".value");
@@ -189,6 +189,11 @@ class Reader {
     o.estimate.n = static_cast<int>(n);
     o.unit = text(node["unit"], key + ".unit");
     if (o.unit.empty()) fail(node["unit"], key + ".unit", "must not be empty (use 1 for dimensionless)");
+    if (node["bound"]) {
+      const std::string bound = text(node["bound"], key + ".bound");
+      if (bound != "lower") fail(node["bound"], key + ".bound", "must be 'lower' (the quantity exceeds value) or absent");
+      o.estimate.lower_bound = true;
+    }
     return o;
   }
 
@@ -324,8 +329,8 @@ std::string format_observable_file(const ObservableFile& file) {
       if (o.estimate.n < 1) throw Error(fmt::format("observable file: {} has n = {} (must be >= 1)", o.name, o.estimate.n));
       if (o.unit.empty()) throw Error(fmt::format("observable file: {} has no unit", o.name));
       const std::string sd = std::isfinite(o.estimate.sd) ? yaml_number(o.estimate.sd) : "null";
-      out += fmt::format("      {}: {{value: {}, sd: {}, n: {}, unit: {}}}\n", o.name, yaml_number(o.estimate.value), sd, o.estimate.n,
-                         yaml_text(o.unit));
+      out += fmt::format("      {}: {{value: {}, sd: {}, n: {}, unit: {}{}}}\n", o.name, yaml_number(o.estimate.value), sd, o.estimate.n,
+                         yaml_text(o.unit), o.estimate.lower_bound ? ", bound: lower" : "");
     }
     if (file.source == "simulation" && !r.model) throw Error(fmt::format("observable file: the simulated {} record has no model", r.experiment));
     if (file.source == "physical" && (r.model || r.run)) throw Error("observable file: a physical record cannot have a model or run");

@@ -290,6 +290,7 @@ ExperimentResult run_slope(const ResolvedParameters& p, std::uint64_t seed, cons
   const double max_angle = p.number("max_angle"), threshold = p.number("sliding_speed");
   const double hold = p.number("sliding_hold");
   double sliding_angle = not_measured, crossed_angle = not_measured, crossed_time = 0.0;
+  bool censored = false;
   std::size_t members = 0;
   // The tilt as a table, for plots of creep against angle: the lump's speed, and the mean
   // slip of its base spheres' contact points on the plate (slip near the lump's speed:
@@ -338,7 +339,11 @@ ExperimentResult run_slope(const ResolvedParameters& p, std::uint64_t seed, cons
       crossed_angle = not_measured;
     }
     if (std::isnan(sliding_angle) && angle > max_angle) {
-      throw Error(fmt::format("slope-friction: the lump did not slide before the plate reached max_angle = {} deg", max_angle));
+      // Censored, as an operator would report it: the lump holds beyond the plate's limit.
+      sliding_angle = max_angle;
+      censored = true;
+      members = lump.members;
+      result.notes.push_back(fmt::format("the lump did not slide before the plate reached max_angle = {} deg: sliding_angle is a lower bound", max_angle));
     }
   }
   if (sliding_angle < p.number("initial_angle") + 2.0 * p.number("tilt_rate") * p.number("check_interval") + 1e-9)
@@ -346,10 +351,11 @@ ExperimentResult run_slope(const ResolvedParameters& p, std::uint64_t seed, cons
   if (members < count / 2) result.notes.push_back(fmt::format("the sliding lump held only {} of {} spheres", members, count));
   result.record.observables.push_back(single("sliding_angle", sliding_angle, "deg"));
   result.record.observables.push_back(single("static_friction", std::tan(sliding_angle * degree), "1"));
+  for (auto& o : result.record.observables) o.estimate.lower_bound = censored;
   const double g = p.number("gravity");
   result.notes.push_back(fmt::format("a rigid block at this tilt rate passes sliding_speed about {:.3f} deg after its friction limit",
                                      std::sqrt(2.0 * threshold * omega * std::cos(sliding_angle * degree) / g) / degree));
-  result.record.run = RunDescription{"sliding", sim.time(), sim.step_count(), sim.time_step(), free_particle_count(sim.particles())};
+  result.record.run = RunDescription{censored ? "max_angle" : "sliding", sim.time(), sim.step_count(), sim.time_step(), free_particle_count(sim.particles())};
   return result;
 }
 

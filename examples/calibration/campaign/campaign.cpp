@@ -88,6 +88,10 @@ Campaign load_campaign(const std::filesystem::path& path) {
     r.fail(target["observable"], "target.observable",
            fmt::format("the measurement file {} has no {} for {}", c.measurements.string(), c.target.observable,
                        c.target.experiment));
+  if (goal->estimate.lower_bound)
+    r.fail(target["observable"], "target.observable",
+           fmt::format("the measurement file {} gives only a lower bound for {} (bound: lower); a target needs a value", c.measurements.string(),
+                       c.target.observable));
   c.target.value = goal->estimate.value;
   c.target.unit = goal->unit;
   if (std::isfinite(goal->estimate.sd)) {
@@ -184,6 +188,10 @@ Campaign load_campaign(const std::filesystem::path& path) {
       if (!m)
         r.fail(v[i]["observable"], key + ".observable",
                fmt::format("the measurement file {} has no {} for {}", c.measurements.string(), check.observable, check.experiment));
+      if (m->estimate.lower_bound)
+        r.fail(v[i]["observable"], key + ".observable",
+               fmt::format("the measurement file {} gives only a lower bound for {} (bound: lower); a verification needs a value",
+                           c.measurements.string(), check.observable));
       check.measured = m->estimate.value;
       check.unit = m->unit;
       check.replicates = r.integer_or(v[i], key, "replicates", 1, 1, 50);

@@ -207,7 +207,7 @@ Settings DemSimulator::settings_of(const dx::ModelSpec& model, const std::vector
   return s;
 }
 
-Eigen::MatrixXd DemSimulator::simulate(const dx::ModelSpec& model, const Eigen::MatrixXd& points, std::uint64_t seed, const std::string& stage) {
+dx::RunOutputs DemSimulator::simulate(const dx::ModelSpec& model, const Eigen::MatrixXd& points, std::uint64_t seed, const std::string& stage) {
   std::vector<RunRequest> requests;
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
     std::vector<double> point(static_cast<std::size_t>(points.cols()));
@@ -225,7 +225,7 @@ Eigen::MatrixXd DemSimulator::simulate(const dx::ModelSpec& model, const Eigen::
   const auto records = runner_.run_allowing_failures(stage, std::move(requests), failures);
   failures_.insert(failures_.end(), failures.begin(), failures.end());
   const auto ids = observables();
-  Eigen::MatrixXd out = Eigen::MatrixXd::Constant(points.rows(), static_cast<Eigen::Index>(ids.size()), dx::not_a_number);
+  dx::RunOutputs out(points.rows(), static_cast<Eigen::Index>(ids.size()));
   std::size_t at = 0;
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
     Eigen::Index column = 0;
@@ -233,7 +233,10 @@ Eigen::MatrixXd DemSimulator::simulate(const dx::ModelSpec& model, const Eigen::
       const auto& record = records[at++];
       for (const auto& name : group.observables) {
         if (record)
-          if (const auto* o = record->find(name); o && std::isfinite(o->estimate.value)) out(i, column) = o->estimate.value;
+          if (const auto* o = record->find(name); o && std::isfinite(o->estimate.value)) {
+            out.value(i, column) = o->estimate.value;
+            out.lower_bound(i, column) = o->estimate.lower_bound;
+          }
         ++column;
       }
     }

@@ -60,7 +60,7 @@ class DemSimulator final : public diagnosis::Simulator {
   [[nodiscard]] std::vector<diagnosis::Parameter> calibration_parameters() const override { return suite_.calibration; }
   [[nodiscard]] std::vector<diagnosis::Effect> effects() const override;
   [[nodiscard]] std::vector<diagnosis::Effect> truth_effects() const override;
-  [[nodiscard]] Eigen::MatrixXd simulate(const diagnosis::ModelSpec& model, const Eigen::MatrixXd& points, std::uint64_t seed,
+  [[nodiscard]] diagnosis::RunOutputs simulate(const diagnosis::ModelSpec& model, const Eigen::MatrixXd& points, std::uint64_t seed,
                                          const std::string& stage) override;
   // The experiment settings of one point of a model in one group (for reports and tests).
   [[nodiscard]] Settings settings_of(const diagnosis::ModelSpec& model, const std::vector<double>& point, const DiagnosisSuite::Group& group) const;

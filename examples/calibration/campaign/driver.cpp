@@ -48,6 +48,10 @@ double response_of(const ex::ObservableRecord& record, const std::string& observ
   const auto* o = record.find(observable);
   if (!o || !std::isfinite(o->estimate.value))
     throw CampaignError(fmt::format("{}: the run measured no {}", label, observable));
+  // A response surface needs values: a censored one (> its bound) cannot stand in for one.
+  if (o->estimate.lower_bound)
+    throw CampaignError(fmt::format("{}: the run reached its limit: {} > {} (a lower bound, not a value); narrow the factor ranges or raise "
+                                    "the experiment's limit", label, observable, o->estimate.value));
   return o->estimate.value;
 }
 

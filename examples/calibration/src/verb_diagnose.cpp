@@ -155,7 +155,7 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
       if (matches.size() > 1)
         throw InputError(fmt::format("{}: {} of {} matches {} observables of the simulator ({}, {}, ...); state its conditions", file.string(),
                                      o.name, record.experiment, matches.size(), matches[0]->label(), matches[1]->label()));
-      dx::Measurement m{*matches[0], o.estimate.value, o.estimate.sd, std::max(1, o.estimate.n)};
+      dx::Measurement m{*matches[0], o.estimate.value, o.estimate.sd, std::max(1, o.estimate.n), o.estimate.lower_bound};
       m.id.unit = o.unit;
       if (!only.empty() && std::find(only.begin(), only.end(), m.id.label()) == only.end() &&
           std::find(only.begin(), only.end(), m.id.observable) == only.end())
@@ -210,7 +210,7 @@ ex::ObservableFile measurement_file(const std::vector<dx::Measurement>& measurem
         record->conditions.emplace_back(item.substr(0, eq), ex::Value(value));
       }
     }
-    record->observables.push_back({m.id.observable, {m.value, m.sd, m.repeats}, m.id.unit.empty() ? "1" : m.id.unit});
+    record->observables.push_back({m.id.observable, {m.value, m.sd, m.repeats, m.lower_bound}, m.id.unit.empty() ? "1" : m.id.unit});
   }
   return file;
 }

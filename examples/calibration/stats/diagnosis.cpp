@@ -70,6 +70,38 @@ std::vector<Parameter> paper_calibration_parameters() {
           {"soil_restitution", 0.2, 0.8, "1"}};
 }
 
+RunOutputs::RunOutputs(Eigen::Index rows, Eigen::Index columns)
+    : value(Eigen::MatrixXd::Constant(rows, columns, not_a_number)), lower_bound(rows, columns) {
+  lower_bound.setConstant(false);
+}
+
+namespace {
+
+// Standard normal upper tail 1 - Phi(x).
+double upper_tail(double x) { return 0.5 * std::erfc(x / std::sqrt(2.0)); }
+
+// -2 log P(y > bound) for y ~ N(mean, variance): a censored measurement's term in -2 log L.
+double censored_deviance(double bound, double mean, double variance) {
+  const double x = (bound - mean) / std::sqrt(variance);  // P = 1 - Phi(x)
+  if (x < 30.0) return -2.0 * std::log(upper_tail(x));
+  return x * x + std::log(2.0 * M_PI * x * x);  // Mills ratio: 1 - Phi(x) ~ phi(x) / x
+}
+
+// E[y | y > bound] for y ~ N(mean, variance).
+double mean_above(double bound, double mean, double variance) {
+  const double sd = std::sqrt(std::max(variance, 1e-300));
+  const double x = (bound - mean) / sd;
+  const double hazard = x < 30.0 ? std::exp(-0.5 * x * x) / std::sqrt(2.0 * M_PI) / upper_tail(x) : x;
+  return std::max(bound, mean + sd * hazard);
+}
+
+}  // namespace
+
+double standardised_residual(double value, bool lower_bound, double mean, double variance) {
+  const double z = (value - mean) / std::sqrt(variance);
+  return lower_bound ? std::max(0.0, z) : z;
+}
+
 double chi_square_p_value(double chi_square, double degrees_of_freedom) {
   if (!(chi_square > 0.0)) return 1.0;
   return boost::math::gamma_q(0.5 * degrees_of_freedom, 0.5 * chi_square);
@@ -80,26 +112,51 @@ double chi_square_p_value(double chi_square, double degrees_of_freedom) {
 ModelEmulator::ModelEmulator(ModelSpec model, std::vector<Parameter> parameters, std::vector<ObservableId> observables)
     : model_(std::move(model)), parameters_(std::move(parameters)), observables_(std::move(observables)) {}
 
-void ModelEmulator::fit(const Eigen::MatrixXd& unit_points, const Eigen::MatrixXd& outputs, std::uint64_t seed) {
+void ModelEmulator::fit(const Eigen::MatrixXd& unit_points, const RunOutputs& outputs, std::uint64_t seed) {
   unit_points_ = unit_points;
   processes_.assign(observables_.size(), GaussianProcess());
   for (std::size_t k = 0; k < observables_.size(); ++k) {
+    const auto column = static_cast<Eigen::Index>(k);
     std::vector<Eigen::Index> rows;
     for (Eigen::Index i = 0; i < outputs.rows(); ++i)
-      if (std::isfinite(outputs(i, static_cast<Eigen::Index>(k)))) rows.push_back(i);
+      if (std::isfinite(outputs.value(i, column))) rows.push_back(i);
     if (rows.size() < 3)
       throw InputError(fmt::format("{}: only {} of {} runs measured {}; too few to emulate it", model_.name(), rows.size(), outputs.rows(),
                                    observables_[k].label()));
-    Eigen::MatrixXd x(static_cast<Eigen::Index>(rows.size()), unit_points.cols());
-    Eigen::VectorXd y(static_cast<Eigen::Index>(rows.size()));
-    for (std::size_t r = 0; r < rows.size(); ++r) {
-      x.row(static_cast<Eigen::Index>(r)) = unit_points.row(rows[r]);
-      y(static_cast<Eigen::Index>(r)) = outputs(rows[r], static_cast<Eigen::Index>(k));
+    const auto n = static_cast<Eigen::Index>(rows.size());
+    Eigen::MatrixXd x(n, unit_points.cols());
+    Eigen::VectorXd y(n);
+    std::vector<Eigen::Index> censored, exact;  // positions in x
+    for (Eigen::Index r = 0; r < n; ++r) {
+      const Eigen::Index i = rows[static_cast<std::size_t>(r)];
+      x.row(r) = unit_points.row(i);
+      y(r) = outputs.value(i, column);
+      (outputs.lower_bound(i, column) ? censored : exact).push_back(r);
     }
     GaussianProcessOptions options;
     options.seed = seed + 7919 * k;
     options.mean = GaussianProcessMean::linear;  // effects and parameters act mostly monotonically
-    processes_[k].fit(x, y, options);
+    if (censored.empty() || exact.size() < 3) {
+      processes_[k].fit(x, y, options);  // nothing censored, or too little besides: bounds as values
+      continue;
+    }
+    // Censored runs: start from the uncensored ones' surface, replace each bound by its
+    // conditional mean above the bound, refit on all, and repeat (a few rounds settle it).
+    Eigen::MatrixXd x_exact(static_cast<Eigen::Index>(exact.size()), x.cols());
+    Eigen::VectorXd y_exact(x_exact.rows());
+    for (std::size_t r = 0; r < exact.size(); ++r) {
+      x_exact.row(static_cast<Eigen::Index>(r)) = x.row(exact[r]);
+      y_exact(static_cast<Eigen::Index>(r)) = y(exact[r]);
+    }
+    processes_[k].fit(x_exact, y_exact, options);
+    const Eigen::VectorXd bounds = y;
+    for (int round = 0; round < 3; ++round) {
+      for (const Eigen::Index r : censored) {
+        const auto p = processes_[k].predict(Eigen::VectorXd(x.row(r).transpose()));
+        y(r) = mean_above(bounds(r), p.mean, std::max(0.0, p.variance) + std::max(0.0, p.noise_variance));
+      }
+      processes_[k].fit(x, y, options);
+    }
   }
 }
 
@@ -171,7 +228,8 @@ const ModelEmulator& EmulatorSet::get(const ModelSpec& model) {
   const std::uint64_t seed = options_.seed * 1000003ULL + text_hash(model.name()) % 1000003ULL;
   auto emulator = std::make_unique<ModelEmulator>(model, parameters, simulator_.observables());
 
-  Eigen::MatrixXd unit, outputs;
+  Eigen::MatrixXd unit;
+  RunOutputs outputs;
   if (model.is_baseline()) {
     unit = unit_design(dimensions, wanted, seed);
     if (options_.progress) options_.progress(fmt::format("emulating {}: {} runs over {} parameters", model.name(), unit.rows(), dimensions));
@@ -206,7 +264,8 @@ const ModelEmulator& EmulatorSet::get(const ModelSpec& model) {
       }
       return mapped;
     };
-    std::vector<Eigen::MatrixXd> shared_units, shared_outputs;
+    std::vector<Eigen::MatrixXd> shared_units;
+    std::vector<RunOutputs> shared_outputs;
     Eigen::Index shared_baseline_rows = 0;
     const bool shares = std::all_of(model.effects.begin(), model.effects.end(),
                                     [&](const std::string& e) { return find_effect(catalog, e).has_off_value(); });
@@ -239,20 +298,22 @@ const ModelEmulator& EmulatorSet::get(const ModelSpec& model) {
       for (const auto& r : reused_members) reused += fmt::format(", {} runs reused", r);
       options_.progress(fmt::format("emulating {}: {} new runs over {} parameters{}", model.name(), fresh_unit.rows(), dimensions, reused));
     }
-    const Eigen::MatrixXd fresh_outputs = simulator_.simulate(model, to_actual(parameters, fresh_unit), seed, "design:" + model.name());
+    const RunOutputs fresh_outputs = simulator_.simulate(model, to_actual(parameters, fresh_unit), seed, "design:" + model.name());
     own_runs_[model.name()] = {fresh_unit, fresh_outputs};
     Eigen::Index rows = fresh_unit.rows();
     for (const auto& u : shared_units) rows += u.rows();
     unit.resize(rows, dimensions);
-    outputs.resize(rows, fresh_outputs.cols());
+    outputs = RunOutputs(rows, fresh_outputs.value.cols());
     Eigen::Index at = 0;
     for (std::size_t s = 0; s < shared_units.size(); ++s) {
       unit.middleRows(at, shared_units[s].rows()) = shared_units[s];
-      outputs.middleRows(at, shared_units[s].rows()) = shared_outputs[s];
+      outputs.value.middleRows(at, shared_units[s].rows()) = shared_outputs[s].value;
+      outputs.lower_bound.middleRows(at, shared_units[s].rows()) = shared_outputs[s].lower_bound;
       at += shared_units[s].rows();
     }
     unit.bottomRows(fresh_unit.rows()) = fresh_unit;
-    outputs.bottomRows(fresh_unit.rows()) = fresh_outputs;
+    outputs.value.bottomRows(fresh_unit.rows()) = fresh_outputs.value;
+    outputs.lower_bound.bottomRows(fresh_unit.rows()) = fresh_outputs.lower_bound;
     runs_.emplace_back(model.name(), static_cast<int>(fresh_unit.rows()));
   }
   emulator->fit(unit, outputs, seed);
@@ -268,6 +329,7 @@ namespace {
 struct Target {
   std::vector<int> columns;  // simulator observable columns
   Eigen::VectorXd value, sd2, repeats;
+  std::vector<bool> lower_bound;
 };
 
 Target target_of(const std::vector<Measurement>& measurements, const std::vector<int>& columns, const std::vector<std::size_t>& use) {
@@ -281,14 +343,16 @@ Target target_of(const std::vector<Measurement>& measurements, const std::vector
     t.value(static_cast<Eigen::Index>(i)) = m.value;
     t.sd2(static_cast<Eigen::Index>(i)) = m.sd * m.sd;
     t.repeats(static_cast<Eigen::Index>(i)) = std::max(1, m.repeats);
+    t.lower_bound.push_back(m.lower_bound);
   }
   return t;
 }
 
 struct Evaluation {
-  double chi_square = 0.0;
-  double log_variance = 0.0;
-  Eigen::VectorXd mean, total_variance;
+  double chi_square = 0.0;     // sum of z^2
+  double log_variance = 0.0;   // sum of log(2 pi var) over the uncensored measurements
+  double deviance = 0.0;       // -2 log L
+  Eigen::VectorXd mean, total_variance, z;
 };
 
 Evaluation evaluate(const ModelEmulator& emulator, const Target& target, const Eigen::VectorXd& unit) {
@@ -296,9 +360,20 @@ Evaluation evaluate(const ModelEmulator& emulator, const Target& target, const E
   Eigen::VectorXd variance, noise;
   emulator.predict_columns(unit, target.columns, e.mean, variance, noise);
   e.total_variance = target.sd2 + variance + (noise.array() / target.repeats.array()).matrix();
-  const Eigen::ArrayXd r = (target.value - e.mean).array();
-  e.chi_square = (r * r / e.total_variance.array()).sum();
-  e.log_variance = (2.0 * M_PI * e.total_variance.array()).log().sum();
+  e.z.resize(e.mean.size());
+  for (Eigen::Index i = 0; i < e.mean.size(); ++i) {
+    const bool bound = target.lower_bound[static_cast<std::size_t>(i)];
+    const double value = target.value(i), var = e.total_variance(i);
+    e.z(i) = standardised_residual(value, bound, e.mean(i), var);
+    e.chi_square += e.z(i) * e.z(i);
+    if (bound) {
+      e.deviance += censored_deviance(value, e.mean(i), var);
+    } else {
+      const double log_variance = std::log(2.0 * M_PI * var);
+      e.log_variance += log_variance;
+      e.deviance += e.z(i) * e.z(i) + log_variance;
+    }
+  }
   return e;
 }
 
@@ -310,8 +385,7 @@ struct Minimum {
 // The fit's objective, -2 log L = sum z^2 + sum log(2 pi var): chi^2 alone would reward the
 // corners of the box, where the emulators' own variance inflates var and shrinks z.
 double objective(const ModelEmulator& emulator, const Target& target, const Eigen::VectorXd& unit) {
-  const Evaluation e = evaluate(emulator, target, unit);
-  return e.chi_square + e.log_variance;
+  return evaluate(emulator, target, unit).deviance;
 }
 
 // Smallest -2 log L over the unit cube: the best of a seeded random sample as starts, then
@@ -397,7 +471,7 @@ Fit fit_on(const ModelEmulator& emulator, const Problem& problem, const std::vec
   fit.log_variance_sum = e.log_variance;
   const auto k = static_cast<double>(emulator.parameters().size());
   const auto n = static_cast<double>(use.size());
-  fit.bic = e.chi_square + e.log_variance + k * std::log(std::max(n, 1.0));
+  fit.bic = e.deviance + k * std::log(std::max(n, 1.0));
   fit.p_value = chi_square_p_value(e.chi_square, std::max(1.0, n - k));
   fit.z.assign(problem.observables, not_a_number);
   fit.predicted.assign(problem.observables, not_a_number);
@@ -409,7 +483,7 @@ Fit fit_on(const ModelEmulator& emulator, const Problem& problem, const std::vec
   for (std::size_t i = 0; i < use.size(); ++i) {
     const auto c = static_cast<std::size_t>(problem.columns[use[i]]);
     fit.prediction_sd[c] = std::sqrt(e.total_variance(static_cast<Eigen::Index>(i)));
-    fit.z[c] = ((*problem.measurements)[use[i]].value - e.mean(static_cast<Eigen::Index>(i))) / fit.prediction_sd[c];
+    fit.z[c] = e.z(static_cast<Eigen::Index>(i));
     sum += fit.z[c] * fit.z[c];
   }
   fit.gap = std::sqrt(sum / std::max(1.0, n));
@@ -431,8 +505,7 @@ void held_out(const ModelEmulator& emulator, const Problem& problem, Fit& fit, s
     const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(other.unit_point.data(), static_cast<Eigen::Index>(other.unit_point.size()));
     const Evaluation e = evaluate(emulator, target, u);
     for (std::size_t i = 0; i < test.size(); ++i) {
-      const double z = (target.value(static_cast<Eigen::Index>(i)) - e.mean(static_cast<Eigen::Index>(i))) /
-                       std::sqrt(e.total_variance(static_cast<Eigen::Index>(i)));
+      const double z = e.z(static_cast<Eigen::Index>(i));
       fit.held_out_z[static_cast<std::size_t>(problem.columns[test[i]])] = z;
       sum += z * z;
       ++count;
@@ -555,7 +628,7 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
       Eigen::VectorXd u(dims);
       for (Eigen::Index j = 0; j < dims; ++j) u(j) = random.uniform();
       const Evaluation e = evaluate(baseline, all, u);
-      const Eigen::ArrayXd implausibility = (all.value - e.mean).array().abs() / e.total_variance.array().sqrt();
+      const Eigen::ArrayXd implausibility = e.z.array().abs();
       for (std::size_t k = 0; k < subsets.size(); ++k) {
         double worst = 0.0;
         for (const auto i : subsets[k].second) worst = std::max(worst, implausibility(static_cast<Eigen::Index>(i)));
@@ -579,7 +652,7 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
         if (problem.experiment_of[i] != e) continue;
         const auto c = static_cast<Eigen::Index>(problem.columns[i]);
         const double var = measurements[i].sd * measurements[i].sd + prediction.variance(c) + prediction.noise(c) / std::max(1, measurements[i].repeats);
-        fit.z[static_cast<std::size_t>(c)] = (measurements[i].value - prediction.mean(c)) / std::sqrt(var);
+        fit.z[static_cast<std::size_t>(c)] = standardised_residual(measurements[i].value, measurements[i].lower_bound, prediction.mean(c), var);
         fit.prediction_sd[static_cast<std::size_t>(c)] = std::sqrt(var);
       }
       d.leave_one_experiment_out.emplace_back(problem.experiments[e], std::move(fit));
@@ -594,7 +667,7 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
   const Eigen::VectorXd u0 = Eigen::Map<const Eigen::VectorXd>(d.baseline.unit_point.data(), static_cast<Eigen::Index>(d.baseline.unit_point.size()));
   const Evaluation at_baseline = evaluate(baseline, all, u0);
   const Eigen::VectorXd scale = at_baseline.total_variance.array().sqrt();
-  const Eigen::VectorXd residual = ((all.value - at_baseline.mean).array() / scale.array()).matrix();
+  const Eigen::VectorXd residual = at_baseline.z;
   const int theta = static_cast<int>(simulator.calibration_parameters().size());
   const Eigen::MatrixXd theta_span = sensitivities(baseline, all, u0, scale, 0, theta);
   const Eigen::VectorXd unabsorbed = beyond_span(theta_span, residual);
@@ -814,7 +887,7 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
       for (auto& m : replica) {
         // Box-Muller from the seeded uniform stream (platform independent).
         const double u1 = std::max(1e-300, random.uniform()), u2 = random.uniform();
-        m.value += m.sd * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+        if (!m.lower_bound) m.value += m.sd * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);  // a bound is the rig's limit
       }
       Problem p = problem;
       p.measurements = &replica;
@@ -845,20 +918,21 @@ void confirm(EmulatorSet& emulators, Diagnosis& d, std::uint64_t seed) {
   const auto simulate_at = [&](const Fit& fit, std::vector<double>& values, std::vector<double>& z) {
     Eigen::MatrixXd point(1, static_cast<Eigen::Index>(fit.parameters.size()));
     for (std::size_t j = 0; j < fit.parameters.size(); ++j) point(0, static_cast<Eigen::Index>(j)) = fit.parameters[j];
-    const Eigen::MatrixXd out = emulators.simulator().simulate(fit.model, point, seed, "confirm:" + fit.model.name());
+    const RunOutputs out = emulators.simulator().simulate(fit.model, point, seed, "confirm:" + fit.model.name());
     // A real run has no emulator variance, but its own seed noise: var = s^2 + tau^2 / repeats.
     const auto at = emulators.get(fit.model).predict(
         Eigen::Map<const Eigen::VectorXd>(fit.unit_point.data(), static_cast<Eigen::Index>(fit.unit_point.size())));
     values.assign(d.observables.size(), not_a_number);
     z.assign(d.observables.size(), not_a_number);
-    for (std::size_t col = 0; col < d.observables.size(); ++col) values[col] = out(0, static_cast<Eigen::Index>(col));
+    for (std::size_t col = 0; col < d.observables.size(); ++col) values[col] = out.value(0, static_cast<Eigen::Index>(col));
     double sum = 0.0;
     int n = 0;
     for (std::size_t i = 0; i < d.measurements.size(); ++i) {
       const auto col = static_cast<std::size_t>(d.measured_columns[i]);
       const auto& m = d.measurements[i];
       const double var = m.sd * m.sd + at.noise(static_cast<Eigen::Index>(col)) / std::max(1, m.repeats);
-      z[col] = (m.value - values[col]) / std::sqrt(var);
+      // A simulated bound counts as a value (the run says only that the quantity lies above it).
+      z[col] = standardised_residual(m.value, m.lower_bound, values[col], var);
       if (std::isfinite(z[col])) {
         sum += z[col] * z[col];
         ++n;

@@ -2,6 +2,7 @@
 // The diagnosis as JSON and as a report with figures (diagnosis.hpp).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "tilth_calibrate/csv.hpp"
@@ -74,6 +75,7 @@ json::Value to_json(const Diagnosis& d) {
     x.set("sd", json::Value(m.sd));
     x.set("repeats", json::Value(m.repeats));
     x.set("unit", json::Value(m.id.unit));
+    x.set("lower_bound", json::Value(m.lower_bound));
     measured.push_back(x);
   }
   root.set("measurements", measured);
@@ -176,10 +178,13 @@ void write_report(const Diagnosis& d, const fs::path& directory, const std::stri
   for (std::size_t i = 0; i < d.measurements.size(); ++i) {
     const auto& m = d.measurements[i];
     const auto c = static_cast<std::size_t>(d.measured_columns[i]);
-    rows.push_back({m.id.label(), num(m.value, 5) + " " + m.id.unit, num(m.sd, 3), num(d.baseline.predicted[c], 5), num(d.baseline.z[c], 3),
+    rows.push_back({m.id.label(), (m.lower_bound ? "> " : "") + num(m.value, 5) + " " + m.id.unit, num(m.sd, 3), num(d.baseline.predicted[c], 5), num(d.baseline.z[c], 3),
                     num(d.baseline.held_out_z[c], 3), num(d.chosen.z[c], 3), num(d.chosen.held_out_z[c], 3)});
   }
   report.table({"observable", "measured", "sd", "baseline", "z baseline", "z held out", "z " + d.chosen.model.name(), "z held out"}, rows);
+  if (std::any_of(d.measurements.begin(), d.measurements.end(), [](const Measurement& m) { return m.lower_bound; }))
+    report.paragraph("\"> x\": a censored measurement (the experiment reached its limit first); its z is 0 wherever the prediction "
+                     "exceeds the bound, and it enters the likelihood as the probability of exceeding it.");
   report.paragraph(fmt::format("Baseline: chi^2 = {} on {} observables (p = {}), G = {}, held-out G = {}.", num(d.baseline.chi_square, 4),
                                d.baseline.observables, num(d.baseline.p_value, 3), num(d.baseline.gap), num(d.baseline.held_out_gap)));
   rows.clear();

@@ -103,13 +103,13 @@ std::vector<double> StandInSimulator::seed_noise_sd() const {
   return sd;
 }
 
-Eigen::MatrixXd StandInSimulator::simulate(const ModelSpec& model, const Eigen::MatrixXd& points, std::uint64_t seed,
-                                           const std::string& /*stage*/) {
+RunOutputs StandInSimulator::simulate(const ModelSpec& model, const Eigen::MatrixXd& points, std::uint64_t seed,
+                                      const std::string& /*stage*/) {
   const auto parameters = model_parameters(*this, model);
   if (points.cols() != static_cast<Eigen::Index>(parameters.size()))
     throw InputError(fmt::format("stand-in: {} takes {} parameters, got {}", model.name(), parameters.size(), points.cols()));
   const auto catalog = truth_effects();
-  Eigen::MatrixXd out(points.rows(), observable_count);
+  RunOutputs out(points.rows(), observable_count);
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
     ++simulations_;
     double u[4];
@@ -138,7 +138,7 @@ Eigen::MatrixXd StandInSimulator::simulate(const ModelSpec& model, const Eigen::
       }
       const double u1 = std::max(1e-300, random.uniform()), u2 = random.uniform();
       const double normal = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-      out(i, k) = o.base + o.scale * (v + noise_scale_ * o.noise * normal);
+      out.value(i, k) = o.base + o.scale * (v + noise_scale_ * o.noise * normal);
     }
   }
   return out;

@@ -41,7 +41,8 @@ std::vector<double> twin_measurement_sd(Simulator& simulator, const TwinOptions&
   Eigen::MatrixXd points(options.noise_reference_runs, static_cast<Eigen::Index>(theta.size()));
   for (Eigen::Index i = 0; i < points.rows(); ++i)
     for (std::size_t j = 0; j < theta.size(); ++j) points(i, static_cast<Eigen::Index>(j)) = theta[j].from_unit(random.uniform());
-  const Eigen::MatrixXd runs = simulator.simulate(ModelSpec{}, points, options.seed * 1000 + 500000, "twin:noise-reference");
+  // A censored run counts at its bound (the spread is then a little small, never inflated).
+  const Eigen::MatrixXd runs = simulator.simulate(ModelSpec{}, points, options.seed * 1000 + 500000, "twin:noise-reference").value;
   std::vector<double> sd;
   for (Eigen::Index k = 0; k < runs.cols(); ++k) {
     double sum = 0.0, sum_sq = 0.0;
@@ -125,13 +126,16 @@ std::vector<TwinCase> generate_twins(Simulator& simulator, const TwinOptions& op
 
     Eigen::MatrixXd point(1, static_cast<Eigen::Index>(a.parameters.size()));
     for (std::size_t j = 0; j < a.parameters.size(); ++j) point(0, static_cast<Eigen::Index>(j)) = a.parameters[j];
-    const Eigen::MatrixXd truth = simulator.simulate(a.truth, point, a.seed, fmt::format("twin:case-{}", a.index));
+    const RunOutputs truth = simulator.simulate(a.truth, point, a.seed, fmt::format("twin:case-{}", a.index));
     SeededRandom noise(a.seed ^ 0xA5A5A5A5ULL);
     for (std::size_t k = 0; k < observables.size(); ++k) {
-      const double value = truth(0, static_cast<Eigen::Index>(k));
+      const auto column = static_cast<Eigen::Index>(k);
+      const double value = truth.value(0, column);
       const double e = standard_normal(noise);
       if (!std::isfinite(value) || !(sd[k] > 0.0)) continue;
-      twin.measurements.push_back({observables[k], value + sd[k] * e, sd[k], 1});
+      // A censored truth is reported as the rig reports it: its limit, as a lower bound, no noise.
+      if (truth.lower_bound(0, column)) twin.measurements.push_back({observables[k], value, sd[k], 1, true});
+      else twin.measurements.push_back({observables[k], value + sd[k] * e, sd[k], 1});
     }
     cases.push_back(std::move(twin));
   }

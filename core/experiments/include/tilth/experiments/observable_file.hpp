@@ -21,7 +21,8 @@
 //
 // Names are snake_case; values SI unless the unit says otherwise (angles in degrees). `sd` is
 // a number >= 0 or null (not estimated); `n` is the number of values the estimate combines
-// (>= 1). The reader checks all of this and reports errors as `FILE:LINE:COLUMN: KEY: what`,
+// (>= 1). `bound: lower` (optional) marks a censored value: the quantity exceeds `value` (the
+// experiment reached its limit first). The reader checks all of this and reports errors as `FILE:LINE:COLUMN: KEY: what`,
 // where KEY is the path to the value (e.g. `records[1].observables.repose_angle.sd`).
 #include <cstdint>
 #include <filesystem>

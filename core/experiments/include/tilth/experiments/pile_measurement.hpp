@@ -43,11 +43,15 @@ namespace tilth::experiments {
 inline constexpr double not_measured = std::numeric_limits<double>::quiet_NaN();
 
 // A value with its spread, as in the observable files: sd is NaN where the operator cannot
-// estimate one (written as `sd: null`), n is the number of values it combines.
+// estimate one (written as `sd: null`), n is the number of values it combines. A censored
+// value (`bound: lower` in a file) is a lower bound: the experiment reached its limit before
+// the event it waits for (a lump that has not slid when the plate reaches max_angle), so the
+// quantity exceeds `value`; a mean over repeats with one such value is a lower bound too.
 struct Estimate {
   double value = not_measured;
   double sd = not_measured;
   int n = 0;
+  bool lower_bound = false;
 };
 
 enum class PileSides { both, left, right };

@@ -72,6 +72,10 @@ struct Measurement {
   double value = 0.0;
   double sd = 0.0;   // of the reported value (instrument and repeat error)
   int repeats = 1;   // physical repeats averaged into value: the simulator's seed noise counts / repeats
+  // Censored: the quantity exceeds `value` (the experiment reached its limit first, e.g. a lump
+  // that has not slid at the plate's max_angle). It enters the likelihood as P(y > value) and
+  // the residuals only where the prediction falls below it.
+  bool lower_bound = false;
 };
 
 // A model: the baseline plus zero, one or two effects of the catalog, in catalog order.
@@ -81,10 +85,20 @@ struct ModelSpec {
   [[nodiscard]] bool is_baseline() const { return effects.empty(); }
 };
 
+// What a batch of runs gave: one row per point and one column per observable; `value` is NaN
+// where a run measured nothing, and where `lower_bound` is set the run reached its experiment's
+// limit first, so the quantity exceeds `value` (a censored output).
+struct RunOutputs {
+  Eigen::MatrixXd value;
+  Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic> lower_bound;
+  RunOutputs() = default;
+  RunOutputs(Eigen::Index rows, Eigen::Index columns);  // all NaN, none censored
+  [[nodiscard]] Eigen::Index rows() const { return value.rows(); }
+};
+
 // What produces observables. One row of `points` is theta (calibration_parameters() order)
-// followed by each of the model's effects' parameters, in their units. The result has one row
-// per point and one column per observables() entry; NaN where a run measured nothing. Runs
-// are reproducible from `seed` (point i may use seed + i).
+// followed by each of the model's effects' parameters, in their units. Runs are reproducible
+// from `seed` (point i may use seed + i).
 class Simulator {
  public:
   virtual ~Simulator() = default;
@@ -95,8 +109,8 @@ class Simulator {
   // What a twin may hide in its truth: the catalog plus decoys the diagnosis is never offered
   // (an effect the calibration parameters can absorb). simulate() accepts these names too.
   [[nodiscard]] virtual std::vector<Effect> truth_effects() const { return effects(); }
-  [[nodiscard]] virtual Eigen::MatrixXd simulate(const ModelSpec& model, const Eigen::MatrixXd& points, std::uint64_t seed,
-                                                 const std::string& stage) = 0;
+  [[nodiscard]] virtual RunOutputs simulate(const ModelSpec& model, const Eigen::MatrixXd& points, std::uint64_t seed,
+                                            const std::string& stage) = 0;
 };
 
 // The catalog the project ships (gap-diagnosis.md), one parameter each, with its range and
@@ -122,9 +136,11 @@ class ModelEmulator {
  public:
   ModelEmulator(ModelSpec model, std::vector<Parameter> parameters, std::vector<ObservableId> observables);
   // Fits on runs at `unit_points` (n x parameters, unit cube) with `outputs` (n x observables);
-  // rows with NaN are left out of that observable's fit. Throws InputError when an observable
-  // has fewer than 3 finite runs.
-  void fit(const Eigen::MatrixXd& unit_points, const Eigen::MatrixXd& outputs, std::uint64_t seed);
+  // rows with NaN are left out of that observable's fit. A censored output (> its bound) enters
+  // at its conditional mean given the bound under the emulator fitted without it (truncated
+  // normal, iterated), so the bound pulls the surface up without pinning it to the limit.
+  // Throws InputError when an observable has fewer than 3 finite runs.
+  void fit(const Eigen::MatrixXd& unit_points, const RunOutputs& outputs, std::uint64_t seed);
   struct Prediction {
     Eigen::VectorXd mean;      // per observable
     Eigen::VectorXd variance;  // the emulator's own (latent) variance v_k
@@ -181,11 +197,13 @@ struct Fit {
   std::vector<double> parameters;  // in their units
   std::vector<double> unit_point;
   double chi_square = 0.0;         // sum of z_k^2 over the fitted observables
-  double log_variance_sum = 0.0;   // sum of log(2 pi var_k)
-  double bic = 0.0;                // chi_square + log_variance_sum + parameters x log(n)
+  double log_variance_sum = 0.0;   // sum of log(2 pi var_k) over the uncensored ones
+  // -2 log L + parameters x log(n): -2 log L is chi_square + log_variance_sum for uncensored
+  // measurements, and -2 log P(y > bound) for each censored one.
+  double bic = 0.0;
   double p_value = 0.0;            // chi^2 with n - parameters degrees of freedom (at least 1)
   int observables = 0;
-  std::vector<double> z;           // per simulator observable; NaN where not measured
+  std::vector<double> z;           // per simulator observable; NaN where not measured; 0 for a bound the prediction exceeds
   std::vector<double> predicted;
   std::vector<double> prediction_sd;  // sqrt(s^2 + v + tau^2 / repeats)
   double gap = 0.0;                   // G = sqrt(mean z^2) over the measured observables
@@ -284,7 +302,8 @@ class EmulatorSet {
   // that nest it: the baseline's for every candidate with an off value, a single effect's for
   // the pairs it belongs to (at the partner's off value).
   struct Runs {
-    Eigen::MatrixXd unit, outputs;
+    Eigen::MatrixXd unit;
+    RunOutputs outputs;
   };
   std::map<std::string, Runs> own_runs_;
 };
@@ -303,6 +322,10 @@ void confirm(EmulatorSet& emulators, Diagnosis& diagnosis, std::uint64_t seed);
 [[nodiscard]] Verdict verdict_from_json(const json::Value& diagnosis);
 // Markdown report; figures (SVG by gnuplot) are written next to it and linked.
 void write_report(const Diagnosis& diagnosis, const std::filesystem::path& directory, const std::string& gnuplot);
+
+// (value - mean) / sd of a measurement against a prediction with that total variance; for a
+// lower bound only a prediction below it is a miss (the residual is 0 above it).
+[[nodiscard]] double standardised_residual(double value, bool lower_bound, double mean, double variance);
 
 // chi^2 upper-tail probability with k degrees of freedom.
 [[nodiscard]] double chi_square_p_value(double chi_square, double degrees_of_freedom);

@@ -24,7 +24,7 @@ class StandInSimulator final : public Simulator {
   [[nodiscard]] std::vector<Parameter> calibration_parameters() const override;
   [[nodiscard]] std::vector<Effect> effects() const override;
   [[nodiscard]] std::vector<Effect> truth_effects() const override;
-  [[nodiscard]] Eigen::MatrixXd simulate(const ModelSpec& model, const Eigen::MatrixXd& points, std::uint64_t seed,
+  [[nodiscard]] RunOutputs simulate(const ModelSpec& model, const Eigen::MatrixXd& points, std::uint64_t seed,
                                          const std::string& stage) override;
   // The seed-to-seed sd of one run of each observable (noise_scale included).
   [[nodiscard]] std::vector<double> seed_noise_sd() const;
