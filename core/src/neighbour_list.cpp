@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <utility>
 
 namespace tilth {
 
@@ -16,39 +18,81 @@ void NeighbourList::bin(const std::vector<Vec3>& position, const std::vector<dou
     upper = upper.cwiseMax(position[k]);
     max_radius = std::max(max_radius, radius[k]);
   }
-  // Cells one interaction diameter wide, so that partners lie in the 27 surrounding cells;
-  // wider when the particles are sparse, so the grid stays within a few cells per particle.
-  const Vec3 extent = upper - lower;
-  double cell = std::max(2.0 * max_radius + extra, 1e-12);
-  auto cells_for = [&](double size) {
-    std::array<std::size_t, 3> count{};
-    for (int d = 0; d < 3; ++d) count[d] = std::max<std::size_t>(1, static_cast<std::size_t>(extent[d] / size) + 1);
-    return count;
-  };
+  // Cells one interaction diameter wide, so that partners lie in the 27 surrounding cells. A
+  // coordinate past 2^20 cells is clamped to the last: particles that far out share a cell,
+  // which is still correct (partners are in the same or the next cell), only slower.
+  const double cell = std::max(2.0 * max_radius + extra, 1e-12);
+  constexpr std::size_t max_cells_per_axis = std::size_t{1} << 20;
   auto& dims = dims_;
-  dims = cells_for(cell);
-  while (static_cast<double>(dims[0]) * static_cast<double>(dims[1]) * static_cast<double>(dims[2]) > 8.0 * static_cast<double>(n) + 64.0) {
-    cell *= 1.5;
-    dims = cells_for(cell);
-  }
-  const std::size_t cell_count = dims[0] * dims[1] * dims[2];
-  auto coordinate = [&](double value, double low, std::size_t count) {
-    return std::min(static_cast<std::size_t>((value - low) / cell), count - 1);
+  for (int d = 0; d < 3; ++d)
+    dims[d] = std::clamp<std::size_t>(static_cast<std::size_t>(std::min((upper[d] - lower[d]) / cell, 1e15)) + 1, 1, max_cells_per_axis);
+  auto box_index = [&](const Vec3& x) {
+    std::uint64_t index = 0;
+    for (int d = 2; d >= 0; --d)
+      index = index * dims[d] + std::min(static_cast<std::size_t>((x[d] - lower[d]) / cell), dims[d] - 1);
+    return index;
   };
+  const double box_cells = static_cast<double>(dims[0]) * static_cast<double>(dims[1]) * static_cast<double>(dims[2]);
+  sparse_ = box_cells > 8.0 * static_cast<double>(n) + 64.0;
   particle_cell_.resize(n);
-  cell_start_.assign(cell_count + 1, 0);
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto x = coordinate(position[k].x(), lower.x(), dims[0]);
-    const auto y = coordinate(position[k].y(), lower.y(), dims[1]);
-    const auto z = coordinate(position[k].z(), lower.z(), dims[2]);
-    particle_cell_[k] = static_cast<std::uint32_t>((z * dims[1] + y) * dims[0] + x);
-    ++cell_start_[particle_cell_[k] + 1];
-  }
-  for (std::size_t c = 0; c < cell_count; ++c) cell_start_[c + 1] += cell_start_[c];
-  // Counting sort into cells; slots stay increasing inside each cell.
   cell_particles_.resize(n);
-  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t k = 0; k < n; ++k) cell_particles_[fill[particle_cell_[k]]++] = static_cast<std::uint32_t>(k);
+  if (!sparse_) {
+    const auto cell_count = static_cast<std::size_t>(box_cells);
+    cell_start_.assign(cell_count + 1, 0);
+    for (std::size_t k = 0; k < n; ++k) {
+      particle_cell_[k] = static_cast<std::uint32_t>(box_index(position[k]));
+      ++cell_start_[particle_cell_[k] + 1];
+    }
+    for (std::size_t c = 0; c < cell_count; ++c) cell_start_[c + 1] += cell_start_[c];
+    // Counting sort into cells; slots stay increasing inside each cell.
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t k = 0; k < n; ++k) cell_particles_[fill[particle_cell_[k]]++] = static_cast<std::uint32_t>(k);
+    return;
+  }
+  // Sparse: sort (box index, slot) and number the occupied cells in that order.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
+  for (std::size_t k = 0; k < n; ++k) keyed[k] = {box_index(position[k]), static_cast<std::uint32_t>(k)};
+  std::sort(keyed.begin(), keyed.end());
+  cell_index_.clear();
+  cell_start_.clear();
+  for (std::size_t s = 0; s < n; ++s) {
+    if (s == 0 || keyed[s].first != keyed[s - 1].first) {
+      cell_index_.push_back(keyed[s].first);
+      cell_start_.push_back(static_cast<std::uint32_t>(s));
+    }
+    cell_particles_[s] = keyed[s].second;
+    particle_cell_[keyed[s].second] = static_cast<std::uint32_t>(cell_index_.size() - 1);
+  }
+  cell_start_.push_back(static_cast<std::uint32_t>(n));
+  row_cursor_.fill(0);
+}
+
+void NeighbourList::sparse_neighbour_cells(std::size_t c, std::vector<std::uint32_t>& cells) {
+  cells.clear();
+  const auto& dims = dims_;
+  const std::uint64_t index = cell_index_[c];
+  const std::uint64_t cx = index % dims[0], cy = (index / dims[0]) % dims[1], cz = index / (dims[0] * dims[1]);
+  const std::size_t occupied = cell_index_.size();
+  for (std::uint64_t z = cz > 0 ? cz - 1 : 0; z <= std::min<std::uint64_t>(cz + 1, dims[2] - 1); ++z)
+    for (std::uint64_t y = cy > 0 ? cy - 1 : 0; y <= std::min<std::uint64_t>(cy + 1, dims[1] - 1); ++y) {
+      // The three cells along x are consecutive box indices: one search per (y, z), from where
+      // the same row's search ended for the previous cell (cells come in increasing order when
+      // the slots follow the grid), galloping forward, or from the start when they do not.
+      const std::uint64_t row = (z * dims[1] + y) * dims[0];
+      const std::uint64_t first = row + (cx > 0 ? cx - 1 : 0), last = row + std::min<std::uint64_t>(cx + 1, dims[0] - 1);
+      std::size_t& at = row_cursor_[static_cast<std::size_t>((z + 1 - cz) * 3 + (y + 1 - cy))];
+      if (at > occupied || (at > 0 && cell_index_[at - 1] >= first)) at = 0;
+      std::size_t low = at, high = at, stride = 1;
+      while (high < occupied && cell_index_[high] < first) {
+        low = high + 1;
+        high += stride;
+        stride *= 2;
+      }
+      high = std::min(high, occupied);
+      at = static_cast<std::size_t>(std::lower_bound(cell_index_.begin() + static_cast<std::ptrdiff_t>(low), cell_index_.begin() + static_cast<std::ptrdiff_t>(high), first) -
+                                    cell_index_.begin());
+      for (std::size_t k = at; k < occupied && cell_index_[k] <= last; ++k) cells.push_back(static_cast<std::uint32_t>(k));
+    }
 }
 
 void NeighbourList::cell_order(const std::vector<Vec3>& position, const std::vector<double>& radius, double extra,
@@ -67,22 +111,28 @@ void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<d
   if (n == 0) return;
   bin(position, radius, extra);
   const auto& dims = dims_;
-  std::vector<std::uint32_t> row;
+  std::vector<std::uint32_t> row, near_cells;
+  std::size_t near_of = std::numeric_limits<std::size_t>::max();  // the cell near_cells is for
   for (std::size_t i = 0; i < n; ++i) {
     row.clear();
     const std::size_t c = particle_cell_[i];
-    const std::size_t cx = c % dims[0], cy = (c / dims[0]) % dims[1], cz = c / (dims[0] * dims[1]);
-    for (std::size_t z = cz > 0 ? cz - 1 : 0; z <= std::min(cz + 1, dims[2] - 1); ++z)
-      for (std::size_t y = cy > 0 ? cy - 1 : 0; y <= std::min(cy + 1, dims[1] - 1); ++y)
-        for (std::size_t x = cx > 0 ? cx - 1 : 0; x <= std::min(cx + 1, dims[0] - 1); ++x) {
-          const std::size_t neighbour_cell = (z * dims[1] + y) * dims[0] + x;
-          for (std::uint32_t s = cell_start_[neighbour_cell]; s < cell_start_[neighbour_cell + 1]; ++s) {
-            const std::uint32_t j = cell_particles_[s];
-            if (id != nullptr ? (*id)[j] <= (*id)[i] : j <= i) continue;
-            const double reach = radius[i] + radius[j] + extra;
-            if ((position[i] - position[j]).squaredNorm() < reach * reach) row.push_back(j);
-          }
-        }
+    auto test_cell = [&](std::size_t neighbour_cell) {
+      for (std::uint32_t s = cell_start_[neighbour_cell]; s < cell_start_[neighbour_cell + 1]; ++s) {
+        const std::uint32_t j = cell_particles_[s];
+        if (id != nullptr ? (*id)[j] <= (*id)[i] : j <= i) continue;
+        const double reach = radius[i] + radius[j] + extra;
+        if ((position[i] - position[j]).squaredNorm() < reach * reach) row.push_back(j);
+      }
+    };
+    if (sparse_) {
+      if (c != near_of) sparse_neighbour_cells(c, near_cells), near_of = c;  // slots sorted by cell share it
+      for (const std::uint32_t neighbour_cell : near_cells) test_cell(neighbour_cell);
+    } else {
+      const std::size_t cx = c % dims[0], cy = (c / dims[0]) % dims[1], cz = c / (dims[0] * dims[1]);
+      for (std::size_t z = cz > 0 ? cz - 1 : 0; z <= std::min(cz + 1, dims[2] - 1); ++z)
+        for (std::size_t y = cy > 0 ? cy - 1 : 0; y <= std::min(cy + 1, dims[1] - 1); ++y)
+          for (std::size_t x = cx > 0 ? cx - 1 : 0; x <= std::min(cx + 1, dims[0] - 1); ++x) test_cell((z * dims[1] + y) * dims[0] + x);
+    }
     std::sort(row.begin(), row.end());
     partner.insert(partner.end(), row.begin(), row.end());
     row_start[i + 1] = static_cast<std::uint32_t>(partner.size());

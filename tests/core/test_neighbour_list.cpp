@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <set>
 
 #include "tilth/insertion.hpp"
@@ -37,6 +38,42 @@ TEST_SUITE("neighbour_list") {
           if ((position[i] - position[j]).norm() < radius[i] + radius[j] + extra) expected.emplace(i, j);
       CHECK(found == expected);
       CHECK(list.pair_count() == expected.size());
+    }
+  }
+
+  TEST_CASE("a sparse scene (a pile, a falling stream, strays far out) keeps the occupied cells only, and the list equals brute force") {
+    tilth::Random random(777);
+    for (int trial = 0; trial < 6; ++trial) {
+      std::vector<Vec3> position;
+      std::vector<double> radius;
+      auto add = [&](const Vec3& x) {
+        position.push_back(x);
+        radius.push_back(1.2e-3 + random.uniform() * 0.6e-3);
+      };
+      for (int k = 0; k < 400; ++k) add(Vec3(random.uniform() * 0.03, random.uniform() * 0.03, random.uniform() * 0.01));  // the pile
+      for (int k = 0; k < 60; ++k) add(Vec3(0.015 + 2e-3 * random.uniform(), 0.015 + 2e-3 * random.uniform(), 0.01 + 0.3 * random.uniform()));
+      for (int k = 0; k < 5; ++k) add(Vec3(1.0 + trial, -2.0, 0.5) + 3e-3 * Vec3(random.uniform(), random.uniform(), random.uniform()));
+      add(Vec3(1e9, 0.0, 0.0));  // a stray past the clamped edge of the grid
+      add(Vec3(1e9 + 1e-3, 0.0, 0.0));
+      const std::size_t n = position.size();
+      const double extra = 3e-4;
+      tilth::NeighbourList list;
+      list.build(position, radius, extra);
+      CHECK(list.sparse());
+      std::set<std::pair<std::size_t, std::size_t>> found, expected;
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::uint32_t s = list.row_start[i]; s < list.row_start[i + 1]; ++s) found.emplace(i, list.partner[s]);
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = i + 1; j < n; ++j)
+          if ((position[i] - position[j]).norm() < radius[i] + radius[j] + extra) expected.emplace(i, j);
+      CHECK(found == expected);
+      CHECK(expected.count({n - 2, n - 1}) == 1);
+      // The cell order is a permutation that keeps each cell's slots increasing.
+      std::vector<std::size_t> order;
+      list.cell_order(position, radius, extra, order);
+      std::vector<std::size_t> sorted = order;
+      std::sort(sorted.begin(), sorted.end());
+      for (std::size_t k = 0; k < n; ++k) CHECK(sorted[k] == k);
     }
   }
 

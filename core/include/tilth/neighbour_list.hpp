@@ -26,11 +26,24 @@ struct NeighbourList {
   // cell): `order[k]` is the slot to put at k so that neighbours lie near each other.
   void cell_order(const std::vector<Vec3>& position, const std::vector<double>& radius, double extra, std::vector<std::size_t>& order);
 
+  // Whether the last build kept only the occupied cells (the scene's box would need more than
+  // 8 cells per particle: a stream falling from a funnel onto a wide plate).
+  [[nodiscard]] bool sparse() const { return sparse_; }
+
  private:
-  // Sorts the particles into cells one interaction diameter wide (wider when sparse).
+  // Sorts the particles into cells one interaction diameter wide: a dense grid when the box
+  // holds at most 8 cells per particle, else only the occupied cells, sorted by their index
+  // in the box (cells are never widened: wide cells make the distance tests grow as n^2).
   void bin(const std::vector<Vec3>& position, const std::vector<double>& radius, double extra);
+  // The occupied cells (compact indices, increasing) next to compact cell c, c included.
+  void sparse_neighbour_cells(std::size_t c, std::vector<std::uint32_t>& cells);
   std::array<std::size_t, 3> dims_{};
+  bool sparse_ = false;
+  // Dense: cell_start_ over every cell of the box. Sparse: over the occupied cells, whose box
+  // indices are cell_index_ (increasing). particle_cell_ is a particle's cell in either.
   std::vector<std::uint32_t> cell_start_, cell_particles_, particle_cell_;
+  std::vector<std::uint64_t> cell_index_;
+  std::array<std::size_t, 9> row_cursor_{};  // sparse_neighbour_cells' search positions, per (dy, dz)
 };
 
 }  // namespace tilth
