@@ -128,6 +128,10 @@ ExperimentResult run_funnel(const ResolvedParameters& p, std::uint64_t seed, con
   const Funnel f = funnel_of(p);
   const double plate = p.number("plate_size");
   const double r_max = world.sizes.max_radius();
+  // A pour is a stream falling through the skin in a few steps: twice the engine's skin (0.4 of
+  // the smallest radius) rebuilds the list less often for a few more pairs tested, 1.13x per
+  // step on the small funnel; a bed near rest (rod drop, slope) runs faster with the default.
+  sim.settings().skin = 0.4 * world.sizes.min_radius();
 
   GeometryBody base;
   base.name = "base_plate";

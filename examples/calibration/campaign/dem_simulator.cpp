@@ -156,7 +156,10 @@ std::string DemSimulator::describe() const {
 std::vector<dx::ObservableId> DemSimulator::observables() const {
   std::vector<dx::ObservableId> ids;
   for (const auto& group : suite_.groups)
-    for (const auto& name : group.observables) ids.push_back({group.experiment, group.condition_text(), name, ""});
+    for (const auto& name : group.observables) {
+      const auto unit = units_.find({group.experiment, name});
+      ids.push_back({group.experiment, group.condition_text(), name, unit == units_.end() ? "" : unit->second});
+    }
   return ids;
 }
 
@@ -234,6 +237,7 @@ dx::RunOutputs DemSimulator::simulate(const dx::ModelSpec& model, const Eigen::M
       for (const auto& name : group.observables) {
         if (record)
           if (const auto* o = record->find(name); o && std::isfinite(o->estimate.value)) {
+            units_[{group.experiment, name}] = o->unit;
             out.value(i, column) = o->estimate.value;
             out.lower_bound(i, column) = o->estimate.lower_bound;
           }
