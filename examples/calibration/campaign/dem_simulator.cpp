@@ -34,7 +34,8 @@ Settings map_settings(const Reader& r, const YAML::Node& node, const std::string
 // Settings `over` replace the same keys of `base`.
 Settings merged(Settings base, const Settings& over) {
   for (const auto& [key, value] : over) {
-    const auto at = std::find_if(base.begin(), base.end(), [&](const auto& kv) { return kv.first == key; });
+    const std::string& name = key;  // clang before 16 cannot capture a structured binding
+    const auto at = std::find_if(base.begin(), base.end(), [&](const auto& kv) { return kv.first == name; });
     if (at != base.end()) at->second = value;
     else base.emplace_back(key, value);
   }

@@ -719,7 +719,6 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
   Verdict& v = d.verdict;
   d.chosen = d.baseline;
   const CandidateScore* best = d.candidates.empty() ? nullptr : &d.candidates.front();
-  const CandidateScore* second = d.candidates.size() > 1 ? &d.candidates[1] : nullptr;
   // A held-out gap that grows by more than held_out_veto over the reference model's vetoes the
   // in-sample evidence (NaN: one group only, nothing held out, no veto).
   const auto held_out_vetoed = [&](double gap, double reference_gap) { return gap - reference_gap > options.held_out_veto; };
@@ -793,7 +792,7 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
         settled = true;
       }
     }
-    second = d.candidates.size() > 1 ? &d.candidates[1] : nullptr;
+    const CandidateScore* second = d.candidates.size() > 1 ? &d.candidates[1] : nullptr;
     if (!settled && best->fit.p_value < options.residual_p) {
       v.kind = "none-of-the-candidates";
       v.effects.clear();
