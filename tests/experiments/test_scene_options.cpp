@@ -357,9 +357,14 @@ TEST_SUITE("experiments") {
     CHECK(watch->off_surface < 1e-15);
     CHECK(watch->closest >= 2.0 * watch->radius);
     // The pile is measured without the layer: its height is that of free spheres (the layer alone
-    // is one sphere high), and a rough base holds a small pile steeper than the smooth plate does.
+    // is one sphere high), and a rough base holds a small pile taller on a narrower footprint than
+    // the smooth plate does. (Its angle is no test: 300 spheres on smooth steel spread a pancake
+    // three spheres high whose fitted angle scatters by 15 deg from seed to seed; over seeds 2-7
+    // the height is 9.3 +- 0.4 mm smooth against 14.9 +- 0.9 mm rough, the toe radius 31.9 +- 1.6
+    // against 26.5 +- 0.9 mm.)
     CHECK(rough.record.find("pile_height")->estimate.value > 4.0 * 1.5e-3);
-    CHECK(rough.record.find("repose_angle")->estimate.value > smooth.record.find("repose_angle")->estimate.value);
+    CHECK(rough.record.find("pile_height")->estimate.value > 1.2 * smooth.record.find("pile_height")->estimate.value);
+    CHECK(rough.record.find("pile_toe_radius")->estimate.value < smooth.record.find("pile_toe_radius")->estimate.value);
 
     // Ten free spheres on hundreds of glued ones: the measurement sees the ten only (too few to
     // fit, here), never the layer.
