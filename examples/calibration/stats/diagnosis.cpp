@@ -95,6 +95,13 @@ double mean_above(double bound, double mean, double variance) {
   return std::max(bound, mean + sd * hazard);
 }
 
+// The variance of a measurement's residual against a prediction: the measurement's own s^2,
+// the emulator's variance v (0 against a real run), and the seed noise tau^2 of the simulation,
+// averaged over as many repeats as the measurement's value combines.
+double residual_variance(double measurement_variance, double emulator_variance, double seed_noise, double repeats) {
+  return measurement_variance + emulator_variance + seed_noise / std::max(1.0, repeats);
+}
+
 }  // namespace
 
 double standardised_residual(double value, bool lower_bound, double mean, double variance) {
@@ -153,7 +160,7 @@ void ModelEmulator::fit(const Eigen::MatrixXd& unit_points, const RunOutputs& ou
     for (int round = 0; round < 3; ++round) {
       for (const Eigen::Index r : censored) {
         const auto p = processes_[k].predict(Eigen::VectorXd(x.row(r).transpose()));
-        y(r) = mean_above(bounds(r), p.mean, std::max(0.0, p.variance) + std::max(0.0, p.noise_variance));
+        y(r) = mean_above(bounds(r), p.mean, p.predictive_variance());
       }
       processes_[k].fit(x, y, options);
     }
@@ -359,11 +366,12 @@ Evaluation evaluate(const ModelEmulator& emulator, const Target& target, const E
   Evaluation e;
   Eigen::VectorXd variance, noise;
   emulator.predict_columns(unit, target.columns, e.mean, variance, noise);
-  e.total_variance = target.sd2 + variance + (noise.array() / target.repeats.array()).matrix();
+  e.total_variance.resize(e.mean.size());
   e.z.resize(e.mean.size());
   for (Eigen::Index i = 0; i < e.mean.size(); ++i) {
     const bool bound = target.lower_bound[static_cast<std::size_t>(i)];
-    const double value = target.value(i), var = e.total_variance(i);
+    const double value = target.value(i);
+    const double var = e.total_variance(i) = residual_variance(target.sd2(i), variance(i), noise(i), target.repeats(i));
     e.z(i) = standardised_residual(value, bound, e.mean(i), var);
     e.chi_square += e.z(i) * e.z(i);
     if (bound) {
@@ -651,7 +659,7 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
       for (std::size_t i = 0; i < measurements.size(); ++i) {
         if (problem.experiment_of[i] != e) continue;
         const auto c = static_cast<Eigen::Index>(problem.columns[i]);
-        const double var = measurements[i].sd * measurements[i].sd + prediction.variance(c) + prediction.noise(c) / std::max(1, measurements[i].repeats);
+        const double var = residual_variance(measurements[i].sd * measurements[i].sd, prediction.variance(c), prediction.noise(c), measurements[i].repeats);
         fit.z[static_cast<std::size_t>(c)] = standardised_residual(measurements[i].value, measurements[i].lower_bound, prediction.mean(c), var);
         fit.prediction_sd[static_cast<std::size_t>(c)] = std::sqrt(var);
       }
@@ -884,9 +892,8 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
     for (int b = 0; b < options.bootstrap; ++b) {
       std::vector<Measurement> replica = d.measurements;
       for (auto& m : replica) {
-        // Box-Muller from the seeded uniform stream (platform independent).
-        const double u1 = std::max(1e-300, random.uniform()), u2 = random.uniform();
-        if (!m.lower_bound) m.value += m.sd * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);  // a bound is the rig's limit
+        const double normal = random.standard_normal();  // drawn for a bound too, so the stream stays aligned
+        if (!m.lower_bound) m.value += m.sd * normal;     // a bound is the rig's limit
       }
       Problem p = problem;
       p.measurements = &replica;
@@ -918,7 +925,7 @@ void confirm(EmulatorSet& emulators, Diagnosis& d, std::uint64_t seed) {
     Eigen::MatrixXd point(1, static_cast<Eigen::Index>(fit.parameters.size()));
     for (std::size_t j = 0; j < fit.parameters.size(); ++j) point(0, static_cast<Eigen::Index>(j)) = fit.parameters[j];
     const RunOutputs out = emulators.simulator().simulate(fit.model, point, seed, "confirm:" + fit.model.name());
-    // A real run has no emulator variance, but its own seed noise: var = s^2 + tau^2 / repeats.
+    // A real run has no emulator variance, but its own seed noise.
     const auto at = emulators.get(fit.model).predict(
         Eigen::Map<const Eigen::VectorXd>(fit.unit_point.data(), static_cast<Eigen::Index>(fit.unit_point.size())));
     values.assign(d.observables.size(), not_a_number);
@@ -929,7 +936,7 @@ void confirm(EmulatorSet& emulators, Diagnosis& d, std::uint64_t seed) {
     for (std::size_t i = 0; i < d.measurements.size(); ++i) {
       const auto col = static_cast<std::size_t>(d.measured_columns[i]);
       const auto& m = d.measurements[i];
-      const double var = m.sd * m.sd + at.noise(static_cast<Eigen::Index>(col)) / std::max(1, m.repeats);
+      const double var = residual_variance(m.sd * m.sd, 0.0, at.noise(static_cast<Eigen::Index>(col)), m.repeats);
       // A simulated bound counts as a value (the run says only that the quantity lies above it).
       z[col] = standardised_residual(m.value, m.lower_bound, values[col], var);
       if (std::isfinite(z[col])) {

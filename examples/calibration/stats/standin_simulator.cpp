@@ -136,8 +136,7 @@ RunOutputs StandInSimulator::simulate(const ModelSpec& model, const Eigen::Matri
         for (const auto& s : signatures())
           if (name == s.effect) v += magnitude * s.change[static_cast<std::size_t>(k)];
       }
-      const double u1 = std::max(1e-300, random.uniform()), u2 = random.uniform();
-      const double normal = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+      const double normal = random.standard_normal();
       out.value(i, k) = o.base + o.scale * (v + noise_scale_ * o.noise * normal);
     }
   }

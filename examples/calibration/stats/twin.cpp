@@ -15,11 +15,6 @@ namespace tilth::calibration::diagnosis {
 
 namespace {
 
-double standard_normal(SeededRandom& random) {
-  const double u1 = std::max(1e-300, random.uniform()), u2 = random.uniform();
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-}
-
 std::vector<std::string> names_of(const std::vector<Effect>& effects) {
   std::vector<std::string> names;
   for (const auto& e : effects) names.push_back(e.name);
@@ -131,7 +126,7 @@ std::vector<TwinCase> generate_twins(Simulator& simulator, const TwinOptions& op
     for (std::size_t k = 0; k < observables.size(); ++k) {
       const auto column = static_cast<Eigen::Index>(k);
       const double value = truth.value(0, column);
-      const double e = standard_normal(noise);
+      const double e = noise.standard_normal();
       if (!std::isfinite(value) || !(sd[k] > 0.0)) continue;
       // A censored truth is reported as the rig reports it: its limit, as a lower bound, no noise.
       if (truth.lower_bound(0, column)) twin.measurements.push_back({observables[k], value, sd[k], 1, true});
