@@ -705,6 +705,9 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
         }
         candidates.push_back(static_cast<std::uint32_t>(k));
       }
+      // In particle-id order: each step's detected contacts then come out in key order (body,
+      // particle, element) and need no sort (the spatial sort leaves ids out of slot order).
+      std::sort(candidates.begin(), candidates.end(), [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
     }
     impl.position_at_build = p.position;
     impl.id_at_build = p.id;
