@@ -64,10 +64,10 @@ void NeighbourList::bin(const std::vector<Vec3>& position, const std::vector<dou
     particle_cell_[keyed[s].second] = static_cast<std::uint32_t>(cell_index_.size() - 1);
   }
   cell_start_.push_back(static_cast<std::uint32_t>(n));
-  row_cursor_.fill(0);
 }
 
-void NeighbourList::sparse_neighbour_cells(std::size_t c, std::vector<std::uint32_t>& cells) {
+void NeighbourList::sparse_neighbour_cells(std::size_t c, SearchCursor& cursor) const {
+  auto& cells = cursor.near_cells;
   cells.clear();
   const auto& dims = dims_;
   const std::uint64_t index = cell_index_[c];
@@ -80,7 +80,7 @@ void NeighbourList::sparse_neighbour_cells(std::size_t c, std::vector<std::uint3
       // the slots follow the grid), galloping forward, or from the start when they do not.
       const std::uint64_t row = (z * dims[1] + y) * dims[0];
       const std::uint64_t first = row + (cx > 0 ? cx - 1 : 0), last = row + std::min<std::uint64_t>(cx + 1, dims[0] - 1);
-      std::size_t& at = row_cursor_[static_cast<std::size_t>((z + 1 - cz) * 3 + (y + 1 - cy))];
+      std::size_t& at = cursor.row_cursor[static_cast<std::size_t>((z + 1 - cz) * 3 + (y + 1 - cy))];
       if (at > occupied || (at > 0 && cell_index_[at - 1] >= first)) at = 0;
       std::size_t low = at, high = at, stride = 1;
       while (high < occupied && cell_index_[high] < first) {
@@ -105,15 +105,33 @@ void NeighbourList::cell_order(const std::vector<Vec3>& position, const std::vec
 
 void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<double>& radius, double extra,
                           const std::vector<ParticleId>* id) {
+  const std::size_t blocks = prepare(position, radius, extra);
+  std::vector<RowBlock> rows(blocks);
+  SearchCursor cursor;
+  for (std::size_t b = 0; b < blocks; ++b) build_rows(b, position, radius, extra, id, cursor, rows[b]);
+  join(rows);
+}
+
+std::size_t NeighbourList::prepare(const std::vector<Vec3>& position, const std::vector<double>& radius, double extra) {
   const std::size_t n = position.size();
   row_start.assign(n + 1, 0);
   partner.clear();
-  if (n == 0) return;
+  if (n == 0) return 0;
   bin(position, radius, extra);
+  return (n + rows_per_block - 1) / rows_per_block;
+}
+
+void NeighbourList::build_rows(std::size_t block, const std::vector<Vec3>& position, const std::vector<double>& radius, double extra,
+                               const std::vector<ParticleId>* id, SearchCursor& cursor, RowBlock& out) const {
+  const std::size_t n = position.size();
+  const std::size_t begin = block * rows_per_block, end = std::min(n, begin + rows_per_block);
+  out.row_size.assign(end - begin, 0);
+  out.partner.clear();
   const auto& dims = dims_;
-  std::vector<std::uint32_t> row, near_cells;
-  std::size_t near_of = std::numeric_limits<std::size_t>::max();  // the cell near_cells is for
-  for (std::size_t i = 0; i < n; ++i) {
+  auto& row = cursor.row;
+  cursor.near_of = std::numeric_limits<std::size_t>::max();
+  cursor.row_cursor.fill(0);
+  for (std::size_t i = begin; i < end; ++i) {
     row.clear();
     const std::size_t c = particle_cell_[i];
     auto test_cell = [&](std::size_t neighbour_cell) {
@@ -125,8 +143,8 @@ void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<d
       }
     };
     if (sparse_) {
-      if (c != near_of) sparse_neighbour_cells(c, near_cells), near_of = c;  // slots sorted by cell share it
-      for (const std::uint32_t neighbour_cell : near_cells) test_cell(neighbour_cell);
+      if (c != cursor.near_of) sparse_neighbour_cells(c, cursor), cursor.near_of = c;  // slots sorted by cell share it
+      for (const std::uint32_t neighbour_cell : cursor.near_cells) test_cell(neighbour_cell);
     } else {
       const std::size_t cx = c % dims[0], cy = (c / dims[0]) % dims[1], cz = c / (dims[0] * dims[1]);
       for (std::size_t z = cz > 0 ? cz - 1 : 0; z <= std::min(cz + 1, dims[2] - 1); ++z)
@@ -134,8 +152,22 @@ void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<d
           for (std::size_t x = cx > 0 ? cx - 1 : 0; x <= std::min(cx + 1, dims[0] - 1); ++x) test_cell((z * dims[1] + y) * dims[0] + x);
     }
     std::sort(row.begin(), row.end());
-    partner.insert(partner.end(), row.begin(), row.end());
-    row_start[i + 1] = static_cast<std::uint32_t>(partner.size());
+    out.partner.insert(out.partner.end(), row.begin(), row.end());
+    out.row_size[i - begin] = static_cast<std::uint32_t>(row.size());
+  }
+}
+
+void NeighbourList::join(const std::vector<RowBlock>& blocks) {
+  std::size_t pairs = 0;
+  for (const RowBlock& b : blocks) pairs += b.partner.size();
+  partner.resize(pairs);
+  std::size_t slot = 0, at = 0;
+  for (const RowBlock& b : blocks) {
+    std::copy(b.partner.begin(), b.partner.end(), partner.begin() + static_cast<std::ptrdiff_t>(at));
+    for (const std::uint32_t size : b.row_size) {
+      at += size;
+      row_start[++slot] = static_cast<std::uint32_t>(at);
+    }
   }
 }
 

@@ -299,6 +299,15 @@ struct Simulation::Impl {
   std::vector<std::uint32_t> old_slot_of_id;  // rebuild scratch: id -> slot in the old list
   std::vector<std::size_t> slot_order;       // rebuild scratch: new slot -> old slot
   bool rebuild_needed = true;
+  // A rebuild in progress: the old list and its contacts (carried into the new one, then
+  // released), the new list's blocks of rows, each thread's search state and error.
+  NeighbourList old_neighbours;
+  std::vector<double> old_history;
+  std::vector<std::uint8_t> old_active;
+  std::vector<NeighbourList::RowBlock> row_blocks;
+  std::vector<NeighbourList::SearchCursor> search_cursors;  // [thread]
+  std::vector<std::exception_ptr> row_errors;               // [thread]
+  std::atomic<std::size_t> row_block_next{0};
 
   // Geometry: candidate particles per body (within reach + skin at the last rebuild), and the
   // bodies' poses then, to rebuild when a body has moved half the skin.
@@ -500,6 +509,8 @@ void Simulation::initialise() {
   impl.detected_by_thread.assign(static_cast<std::size_t>(impl.threads), {});
   impl.surface_scratch.assign(static_cast<std::size_t>(impl.threads), std::vector<abi::SurfaceContact>(8));
   impl.worst_by_thread.assign(static_cast<std::size_t>(impl.threads), 0.0);
+  impl.search_cursors.assign(static_cast<std::size_t>(impl.threads), {});
+  impl.row_errors.assign(static_cast<std::size_t>(impl.threads), nullptr);
   for (SpinPolicy* spin : {&impl.phase_spin, &impl.serial_spin, &impl.observer_spin}) {
     spin->limit_ns = spin_limit_ns();
     spin->budget_ns.store(std::max<std::int64_t>(spin->limit_ns, 0), std::memory_order_relaxed);
@@ -520,13 +531,16 @@ void Simulation::step() {
 }
 
 // Advances `steps` steps inside ONE OpenMP parallel region, calling the observers after each.
-// Per step the team meets at three barriers of its own (StepBarrier), four when the neighbour
-// list is rebuilt or a source is active, and two more between steps when there are observers:
+// Per step the team meets at three barriers of its own (StepBarrier), four when a source is
+// active, six when the neighbour list is rebuilt, and two more between steps with observers:
 //   1  each thread, on its own contiguous range of particles: the wall forces of the last
 //      force computation, the second half kick of the previous step (when there was one), the
 //      first half kick, the drift and its largest displacement since the last rebuild; the
 //      stepping thread kicks and moves the bodies and advances the clock.        -> barrier A
-//   S  only when needed: the stepping thread lets the sources emit and rebuilds.  -> barrier S
+//   S  only when needed: the stepping thread lets the sources emit and, when the list is due,
+//      bins the particles for it.                                                 -> barrier S
+//   R  only on a rebuild: the team builds the new list's rows, blocks taken in turn -> barrier R;
+//      the stepping thread joins them and carries the contacts over               -> barrier R2
 //   2  pair forces over a range of slots, added at once to the particles all of whose slots
 //      are in the range (on one thread: nearly all); wall contact detection over a range of
 //      each body's candidates.                                                    -> barrier B
@@ -613,12 +627,15 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     }
   };
 
-  auto rebuild = [&](int team) {
+  // A rebuild in three parts: begin_rebuild (the stepping thread) keeps the old list, removes
+  // the particles that left, sorts the slots and bins them, and returns the number of blocks of
+  // rows; build_row_blocks (any threads, blocks taken in turn) fills the new list's rows;
+  // finish_rebuild (the stepping thread) joins them and carries the contacts over.
+  auto begin_rebuild = [&] {
     // The old list, to carry its contacts' history into the new one by the particles' ids.
-    const std::vector<std::uint32_t> old_row_start = std::exchange(impl.neighbours.row_start, {});
-    const std::vector<std::uint32_t> old_partner = std::exchange(impl.neighbours.partner, {});
-    const std::vector<double> old_history = std::exchange(impl.pair_history, {});
-    const std::vector<std::uint8_t> old_active = std::exchange(impl.pair_active, {});
+    std::swap(impl.old_neighbours, impl.neighbours);
+    std::swap(impl.old_history, impl.pair_history);
+    std::swap(impl.old_active, impl.pair_active);
 
     // Remove particles that left the domain.
     if (settings_.domain) {
@@ -639,7 +656,24 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       impl.neighbours.cell_order(p.position, p.radius, impl.max_range + impl.skin, impl.slot_order);
       if (!std::is_sorted(impl.slot_order.begin(), impl.slot_order.end())) p.permute(impl.slot_order);
     }
-    impl.neighbours.build(p.position, p.radius, impl.max_range + impl.skin, &p.id);
+    const std::size_t blocks = impl.neighbours.prepare(p.position, p.radius, impl.max_range + impl.skin);
+    impl.row_blocks.resize(blocks);
+    impl.row_block_next.store(0, std::memory_order_relaxed);
+    return blocks;
+  };
+  auto build_row_blocks = [&](int t) {
+    auto& cursor = impl.search_cursors[static_cast<std::size_t>(t)];
+    const std::size_t blocks = impl.row_blocks.size();
+    for (std::size_t b = impl.row_block_next.fetch_add(1, std::memory_order_relaxed); b < blocks;
+         b = impl.row_block_next.fetch_add(1, std::memory_order_relaxed))
+      impl.neighbours.build_rows(b, p.position, p.radius, impl.max_range + impl.skin, &p.id, cursor, impl.row_blocks[b]);
+  };
+  auto finish_rebuild = [&](int team) {
+    impl.neighbours.join(impl.row_blocks);
+    const std::vector<std::uint32_t>& old_row_start = impl.old_neighbours.row_start;
+    const std::vector<std::uint32_t>& old_partner = impl.old_neighbours.partner;
+    const std::vector<double>& old_history = impl.old_history;
+    const std::vector<std::uint8_t>& old_active = impl.old_active;
     const auto& list = impl.neighbours;
     const std::size_t pairs = list.pair_count(), n = p.size();
     impl.pair_history.assign(pairs * stride, 0.0);
@@ -713,7 +747,17 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     impl.id_at_build = p.id;
     impl.rebuild_needed = false;
     ++rebuilds_;
+    // The old list's memory goes, as the new one's would between rebuilds.
+    impl.old_neighbours = {};
+    impl.old_history = {};
+    impl.old_active = {};
     assign_summing(team);
+  };
+  // The whole rebuild on the stepping thread.
+  auto rebuild = [&](int team) {
+    begin_rebuild();
+    build_row_blocks(0);
+    finish_rebuild(team);
   };
 
   // Bounded bodies move a point of theirs at most |dx| + |dtheta| * (their extent).
@@ -986,8 +1030,9 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
   std::exception_ptr error;  // the first exception of the stepping thread, rethrown after the region
   // Set by the stepping thread and read by all after the next barrier; one flag per phase, so
   // that none is written while another thread may still be reading it.
-  bool failed_start = false, failed_a = false, failed_s = false, failed_c = false, failed_o = false;
+  bool failed_start = false, failed_a = false, failed_s = false, failed_r = false, failed_c = false, failed_o = false;
   bool rebuild_flagged = false, sources_active = false, moved = false;  // phase 1 -> after A
+  bool rebuilding = false;                                              // phase S -> after S
   auto guarded = [&](bool& failed, auto&& work) {
     try {
       work();
@@ -1088,10 +1133,31 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
             }
             // Nothing was added unless a rebuild is due, so the drift's displacement holds.
             if (!impl.rebuild_needed) impl.rebuild_needed = worst > limit_sq || moved;
-            if (impl.rebuild_needed) rebuild(team);
+            rebuilding = impl.rebuild_needed;
+            if (rebuilding) begin_rebuild();
           });
         sync(impl.serial_spin);  // S
         if ((failed = failed_s)) break;
+        if (rebuilding) {
+          // Phase R: the team builds the new list's rows, the stepping thread joins them.
+          try {
+            build_row_blocks(t);
+          } catch (...) {
+            impl.row_errors[static_cast<std::size_t>(t)] = std::current_exception();
+          }
+          sync(impl.phase_spin);  // R
+          if (t == 0) guarded(failed_r, [&] {
+              std::exception_ptr first;
+              for (auto& e : impl.row_errors) {
+                if (!first) first = e;
+                e = nullptr;
+              }
+              if (first) std::rethrow_exception(first);
+              finish_rebuild(team);
+            });
+          sync(impl.serial_spin);  // R2
+          if ((failed = failed_r)) break;
+        }
       }
       if (t == 0 && particle_steps != nullptr) *particle_steps += static_cast<double>(p.size());
       forces();
