@@ -204,6 +204,11 @@ TEST_SUITE("diagnosis") {
     CHECK(std::isfinite(a.confirmed.gap_before));
     CHECK(std::isfinite(a.confirmed.gap_after));
     CHECK(a.confirmed.gap_after < a.confirmed.gap_before);
+    // The stand-in's emulators are good at the optimum; a run that missed by more would be flagged.
+    CHECK(confirmation_agrees(a));
+    CHECK(confirmation_agrees(b));  // not confirmed yet: nothing to disagree with
+    a.confirmed.gap_after = a.chosen.gap + confirmation_gap_tolerance + 0.5;
+    CHECK_FALSE(confirmation_agrees(a));
   }
 
   TEST_CASE("bad measurements are refused naming the observable") {

@@ -5,12 +5,14 @@
 # match any measured condition): the diagnosis then says what the three numbers can tell about
 # a small-scale model of them. The funnel's and rod's other observables come from the same runs
 # and are not measured: they are where the report looks for a measurement that would tell more.
+# The slope starts at 6 deg: from 12 deg, 8 of 37 lumps (low rolling friction) had failed before
+# the tilt began and reported the start angle; settled at 6 deg, the same lump fails at 11 deg.
 name: paper-small
-description: repose funnel 1,500 spheres, rod drop in a quarter-size bed, slope at 4 deg/s from 12 deg; G, C, E calibrated
+description: repose funnel 1,500 spheres, rod drop in a quarter-size bed, slope at 4 deg/s from 6 deg; G, C, E calibrated
 settings:
   repose-funnel: {particles: 1500}
   rod-drop: {scale: 0.25, drop_height: 0.15}
-  slope-friction: {tilt_rate: 4, initial_angle: 12}
+  slope-friction: {tilt_rate: 4, initial_angle: 6}
 groups:
   - experiment: repose-funnel
     observables: [repose_angle, flank_curvature, toe_runout, apex_rounding, bulk_density]

@@ -328,6 +328,9 @@ dx::Diagnosis run_diagnosis(dx::EmulatorSet& emulators, const std::vector<dx::Me
                             bool confirm, const fs::path& out, std::uint64_t seed) {
   dx::Diagnosis d = dx::diagnose(emulators, measurements, options);
   if (confirm) dx::confirm(emulators, d, seed + 424242);
+  if (!dx::confirmation_agrees(d))
+    fmt::print("warning: not confirmed: a real run at the {}'s optimum gives G = {:.3g}, the emulators {:.3g} (report.md says more)\n",
+               d.chosen.model.name(), d.confirmed.gap_after, d.chosen.gap);
   dx::write_report(d, out, default_gnuplot());
   return d;
 }

@@ -919,6 +919,10 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
   return d;
 }
 
+bool confirmation_agrees(const Diagnosis& d) {
+  return !(d.confirmed.gap_after > d.chosen.gap + confirmation_gap_tolerance);  // NaN (not confirmed): agrees
+}
+
 void confirm(EmulatorSet& emulators, Diagnosis& d, std::uint64_t seed) {
   auto& c = d.confirmed;
   const auto simulate_at = [&](const Fit& fit, std::vector<double>& values, std::vector<double>& z) {

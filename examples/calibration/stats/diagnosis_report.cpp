@@ -146,6 +146,7 @@ json::Value to_json(const Diagnosis& d) {
   confirmed.set("baseline_z", numbers(d.confirmed.baseline_z));
   confirmed.set("chosen_values", numbers(d.confirmed.chosen_values));
   confirmed.set("chosen_z", numbers(d.confirmed.chosen_z));
+  confirmed.set("agrees", json::Value(confirmation_agrees(d)));
   root.set("confirmation", confirmed);
   json::Value runs = json::Value::object();
   for (const auto& [model, n] : d.runs) runs.set(model, json::Value(n));
@@ -169,19 +170,35 @@ void write_report(const Diagnosis& d, const fs::path& directory, const std::stri
   ReportDocument report;
   report.heading(2, describe_verdict(d.verdict));
   report.paragraph(d.verdict.explanation + ".");
+  if (!confirmation_agrees(d))
+    report.paragraph(fmt::format("**Not confirmed by simulation.** A real run of the {} at its calibrated parameters gives G = {} where "
+                                 "the emulators predict {}: they are off there, and this verdict rests on them. Enlarge the designs "
+                                 "(runs per dimension) and read the experiments' notes at those parameters before trusting it.",
+                                 d.chosen.model.name(), num(d.confirmed.gap_after), num(d.chosen.gap)));
   report.paragraph(fmt::format("Simulator: {}. {} measured observables of {} the simulator gives.", d.simulator, d.measurements.size(),
                                d.observables.size()));
 
   // Where.
   report.heading(2, "Where: the calibrated baseline's residuals");
+  // The chosen model's columns only when one was chosen (else they repeat the baseline's).
+  const bool effect_chosen = !d.chosen.model.is_baseline();
+  const auto& simulated = d.confirmed.baseline_values;
+  const auto& simulated_z = d.confirmed.baseline_z;
   std::vector<std::vector<std::string>> rows;
   for (std::size_t i = 0; i < d.measurements.size(); ++i) {
     const auto& m = d.measurements[i];
     const auto c = static_cast<std::size_t>(d.measured_columns[i]);
-    rows.push_back({m.id.label(), (m.lower_bound ? "> " : "") + num(m.value, 5) + " " + m.id.unit, num(m.sd, 3), num(d.baseline.predicted[c], 5), num(d.baseline.z[c], 3),
-                    num(d.baseline.held_out_z[c], 3), num(d.chosen.z[c], 3), num(d.chosen.held_out_z[c], 3)});
+    std::vector<std::string> row{m.id.label(), (m.lower_bound ? "> " : "") + num(m.value, 5) + " " + m.id.unit, num(m.sd, 3),
+                                 num(d.baseline.predicted[c], 5), num(d.baseline.z[c], 3), num(d.baseline.held_out_z[c], 3),
+                                 c < simulated.size() ? num(simulated[c], 5) : "", c < simulated_z.size() ? num(simulated_z[c], 3) : ""};
+    if (effect_chosen) row.insert(row.end(), {num(d.chosen.z[c], 3), num(d.chosen.held_out_z[c], 3)});
+    rows.push_back(std::move(row));
   }
-  report.table({"observable", "measured", "sd", "baseline", "z baseline", "z held out", "z " + d.chosen.model.name(), "z held out"}, rows);
+  std::vector<std::string> header{"observable", "measured", "sd", "baseline (emulated)", "z", "z held out", "baseline simulated", "z simulated"};
+  if (effect_chosen) header.insert(header.end(), {"z " + d.chosen.model.name(), "z held out"});
+  report.table(header, rows);
+  report.paragraph("Emulated: the emulators' prediction at the calibrated parameters; simulated: one real run there (its own seed "
+                   "noise, no emulator error). A simulated z far from the emulated one says the emulator is off at the optimum.");
   if (std::any_of(d.measurements.begin(), d.measurements.end(), [](const Measurement& m) { return m.lower_bound; }))
     report.paragraph("\"> x\": a censored measurement (the experiment reached its limit first); its z is 0 wherever the prediction "
                      "exceeds the bound, and it enters the likelihood as the probability of exceeding it.");
@@ -236,7 +253,11 @@ void write_report(const Diagnosis& d, const fs::path& directory, const std::stri
            fmt::format("{} .. {}", num(g.after_low), num(g.after_high))},
           {"G held out", num(g.held_out_before), "", num(g.held_out_after), ""},
           {"G confirmed by simulation", num(d.confirmed.gap_before), "", num(d.confirmed.gap_after), ""}};
-  report.table({"", "baseline", "95 % bootstrap", d.chosen.model.name(), "95 % bootstrap"}, rows);
+  if (!effect_chosen)
+    for (auto& row : rows) row.resize(3);
+  std::vector<std::string> gap_header{"", "baseline", "95 % bootstrap"};
+  if (effect_chosen) gap_header.insert(gap_header.end(), {d.chosen.model.name(), "95 % bootstrap"});
+  report.table(gap_header, rows);
   report.paragraph(fmt::format("Held-out gap shrinkage: {:.0f} % (95 % bootstrap {:.0f} .. {:.0f} %).", 100 * g.shrinkage, 100 * g.shrinkage_low,
                                100 * g.shrinkage_high));
 
@@ -289,7 +310,8 @@ plot "gap.dat" using 2:3:4:xtic(1) notitle lc rgb "#7d3c98"
                                          420 + 12 * static_cast<int>(d.measurements.size()), d.chosen.model.name());
   write_text_file(directory / "figures.gp", script);
   std::string message;
-  if (run_gnuplot(gnuplot, directory / "figures.gp", directory, message)) {
+  // gnuplot runs in `directory`, so the script is named relative to it.
+  if (run_gnuplot(gnuplot, "figures.gp", directory, message)) {
     report.figure("residuals.svg", "Standardised residuals by observable, baseline and chosen model");
     report.figure("ranking.svg", "Candidate ranking (Delta BIC; dashed: strong evidence, 6)");
     report.figure("gap.svg", "The gap before and after");

@@ -279,6 +279,14 @@ struct Diagnosis {
   } confirmed;
 };
 
+// How much larger than the emulated gap G (an rms z) the confirming simulation's may be before
+// the report says the emulators are off at the optimum (a real run's seed noise moves G by
+// about one). A warning only: the verdict and its scoring do not use it.
+inline constexpr double confirmation_gap_tolerance = 2.0;
+// False when the chosen model's confirming simulation misses by more than that (true before
+// confirm() has run).
+[[nodiscard]] bool confirmation_agrees(const Diagnosis& diagnosis);
+
 // The emulators of every model asked for, built once from deterministic space-filling designs
 // (the same designs for any measurements, so twin cases and repeated diagnoses share runs;
 // the simulator caches them, e.g. in the campaign store). A candidate whose parameters all have
