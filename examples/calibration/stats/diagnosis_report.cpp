@@ -278,7 +278,7 @@ void write_report(const Diagnosis& d, const fs::path& directory, const std::stri
                                                       g.before, g.before_low, g.before_high, d.chosen.model.name(), g.after, g.after_low,
                                                       g.after_high, g.held_out_before, g.held_out_before, g.held_out_before,
                                                       d.chosen.model.name(), g.held_out_after, g.held_out_after, g.held_out_after));
-  const std::string script = fmt::format(R"gp(set terminal svg size 900,{} font "sans,11"
+  const std::string script = fmt::format(R"gp(set terminal svg size 900,{} noenhanced font "sans,11"
 set style data histograms
 set style histogram clustered gap 1
 set style fill solid 0.8 border -1
