@@ -473,7 +473,7 @@ int twin_score(std::span<const std::string> raw) {
   std::string xtics, ytics;
   for (std::size_t v = 0; v < s.verdict_labels.size(); ++v) xtics += fmt::format("{}\"{}\" {}", v ? ", " : "", s.verdict_labels[v], v);
   for (std::size_t t = 0; t < s.truth_labels.size(); ++t) ytics += fmt::format("{}\"{}\" {}", t ? ", " : "", s.truth_labels[t], t);
-  write_text_file(out / "confusion.gp", fmt::format(R"gp(set terminal svg size 900,600 font "sans,11"
+  write_text_file(out / "confusion.gp", fmt::format(R"gp(set terminal svg size 900,600 noenhanced font "sans,11"
 set output "confusion.svg"
 set title "Twin suite: truth against verdict"
 set xtics ({}) rotate by -35 left
@@ -486,7 +486,8 @@ plot "confusion.dat" using 2:1:3 with image notitle, "" using 2:1:(stringcolumn(
 )gp",
                                                     xtics, ytics, s.verdict_labels.size() - 0.5, s.truth_labels.size() - 0.5));
   std::string message;
-  if (run_gnuplot(default_gnuplot(), out / "confusion.gp", out, message)) report.figure("confusion.svg", "Confusion matrix");
+  // gnuplot runs in `out`, so the script is named relative to it.
+  if (run_gnuplot(default_gnuplot(), "confusion.gp", out, message)) report.figure("confusion.svg", "Confusion matrix");
   report.write(out, "Twin suite score");
   json::Value summary = json::Value::object();
   summary.set("cases", json::Value(s.cases));
