@@ -301,7 +301,7 @@ struct Simulation::Impl {
   bool rebuild_needed = true;
   // A rebuild in progress: the old list and its contacts (carried into the new one, then
   // released), the new list's blocks of rows, each thread's search state and error.
-  NeighbourList old_neighbours;
+  std::vector<std::uint32_t> old_row_start, old_partner;
   std::vector<double> old_history;
   std::vector<std::uint8_t> old_active;
   std::vector<NeighbourList::RowBlock> row_blocks;
@@ -628,12 +628,14 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
   };
 
   // A rebuild in three parts: begin_rebuild (the stepping thread) keeps the old list, removes
-  // the particles that left, sorts the slots and bins them, and returns the number of blocks of
-  // rows; build_row_blocks (any threads, blocks taken in turn) fills the new list's rows;
-  // finish_rebuild (the stepping thread) joins them and carries the contacts over.
+  // the particles that left, sorts the slots and bins them; build_row_blocks (any threads,
+  // blocks taken in turn) fills the new list's rows; finish_rebuild (the stepping thread) joins
+  // them and carries the contacts over.
   auto begin_rebuild = [&] {
     // The old list, to carry its contacts' history into the new one by the particles' ids.
-    std::swap(impl.old_neighbours, impl.neighbours);
+    // Only the rows move: the grid keeps its arrays for the new binning.
+    std::swap(impl.old_row_start, impl.neighbours.row_start);
+    std::swap(impl.old_partner, impl.neighbours.partner);
     std::swap(impl.old_history, impl.pair_history);
     std::swap(impl.old_active, impl.pair_active);
 
@@ -656,10 +658,8 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       impl.neighbours.cell_order(p.position, p.radius, impl.max_range + impl.skin, impl.slot_order);
       if (!std::is_sorted(impl.slot_order.begin(), impl.slot_order.end())) p.permute(impl.slot_order);
     }
-    const std::size_t blocks = impl.neighbours.prepare(p.position, p.radius, impl.max_range + impl.skin);
-    impl.row_blocks.resize(blocks);
+    impl.row_blocks.resize(impl.neighbours.prepare(p.position, p.radius, impl.max_range + impl.skin));
     impl.row_block_next.store(0, std::memory_order_relaxed);
-    return blocks;
   };
   auto build_row_blocks = [&](int t) {
     auto& cursor = impl.search_cursors[static_cast<std::size_t>(t)];
@@ -670,8 +670,8 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
   };
   auto finish_rebuild = [&](int team) {
     impl.neighbours.join(impl.row_blocks);
-    const std::vector<std::uint32_t>& old_row_start = impl.old_neighbours.row_start;
-    const std::vector<std::uint32_t>& old_partner = impl.old_neighbours.partner;
+    const std::vector<std::uint32_t>& old_row_start = impl.old_row_start;
+    const std::vector<std::uint32_t>& old_partner = impl.old_partner;
     const std::vector<double>& old_history = impl.old_history;
     const std::vector<std::uint8_t>& old_active = impl.old_active;
     const auto& list = impl.neighbours;
@@ -748,7 +748,8 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     impl.rebuild_needed = false;
     ++rebuilds_;
     // The old list's memory goes, as the new one's would between rebuilds.
-    impl.old_neighbours = {};
+    impl.old_row_start = {};
+    impl.old_partner = {};
     impl.old_history = {};
     impl.old_active = {};
     assign_summing(team);

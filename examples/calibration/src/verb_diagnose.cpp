@@ -486,8 +486,7 @@ plot "confusion.dat" using 2:1:3 with image notitle, "" using 2:1:(stringcolumn(
 )gp",
                                                     xtics, ytics, s.verdict_labels.size() - 0.5, s.truth_labels.size() - 0.5));
   std::string message;
-  // gnuplot runs in `out`, so the script is named relative to it.
-  if (run_gnuplot(default_gnuplot(), "confusion.gp", out, message)) report.figure("confusion.svg", "Confusion matrix");
+  if (run_gnuplot(default_gnuplot(), out / "confusion.gp", out, message)) report.figure("confusion.svg", "Confusion matrix");
   report.write(out, "Twin suite score");
   json::Value summary = json::Value::object();
   summary.set("cases", json::Value(s.cases));

@@ -310,8 +310,7 @@ plot "gap.dat" using 2:3:4:xtic(1) notitle lc rgb "#7d3c98"
                                          420 + 12 * static_cast<int>(d.measurements.size()), d.chosen.model.name());
   write_text_file(directory / "figures.gp", script);
   std::string message;
-  // gnuplot runs in `directory`, so the script is named relative to it.
-  if (run_gnuplot(gnuplot, "figures.gp", directory, message)) {
+  if (run_gnuplot(gnuplot, directory / "figures.gp", directory, message)) {
     report.figure("residuals.svg", "Standardised residuals by observable, baseline and chosen model");
     report.figure("ranking.svg", "Candidate ranking (Delta BIC; dashed: strong evidence, 6)");
     report.figure("gap.svg", "The gap before and after");

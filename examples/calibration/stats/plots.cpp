@@ -73,7 +73,7 @@ PlotOutput finish(const PlotOptions& options, std::string_view stem, const std::
                                        options.directory.string()));
     return out;
   }
-  if (run_gnuplot(options.gnuplot, script_path.filename(), options.directory, message)) {
+  if (run_gnuplot(options.gnuplot, script_path, options.directory, message)) {
     const fs::path image = options.directory / (std::string(stem) + "." + options.format);
     out.files.push_back(image);
     out.images.push_back(image);
@@ -135,7 +135,13 @@ bool run_gnuplot(const std::string& program, const fs::path& script, const fs::p
     return false;
   }
   const std::string exe_text = exe.string();
-  const std::string script_text = script.string();
+  std::error_code resolved;
+  const fs::path script_at = fs::absolute(script, resolved);  // the child changes directory first
+  if (resolved) {
+    message = fmt::format("cannot resolve the script path {}: {}", script.string(), resolved.message());
+    return false;
+  }
+  const std::string script_text = script_at.string();
   const std::string dir_text = directory.string();
   const pid_t pid = ::fork();
   if (pid < 0) {

@@ -44,8 +44,9 @@ PlotOutput write_residual_plots(const ModelFit& fit, const PlotOptions& options)
 // All of the above, surfaces for every factor pair.
 PlotOutput write_all_plots(const ModelFit& fit, const PlotOptions& options);
 
-// Runs `gnuplot script` in `directory`. False (with the reason in `message`) when the
-// program cannot be found or fails.
+// Runs `gnuplot script` in `directory` (where the script's output files go), `script` named as
+// the caller sees it: absolute, or relative to the current directory. False (with the reason in
+// `message`) when the program cannot be found or fails.
 bool run_gnuplot(const std::string& program, const std::filesystem::path& script,
                  const std::filesystem::path& directory, std::string& message);
 // Finds a program the way execvp would; empty when it is not there.
