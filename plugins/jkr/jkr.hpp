@@ -14,7 +14,7 @@
 // convex in s, with the stable root where its slope 4 s^3 - c R* is positive. It is solved by
 // Halley's variant of Newton's method (cubic instead of quadratic convergence for a few more
 // multiplies; plain Newton steps where the curvature correction is large; no pow or cbrt in the
-// loop), started from the previous step's a kept as history, and safeguarded by a bracket that
+// loop), started from the previous step's sqrt(a) kept as history, and safeguarded by a bracket that
 // every iterate tightens: a step that would leave the bracket or more than double s, or an
 // iterate on the unstable side, falls back to bisection (or doubling while no upper bound is
 // known), so the iteration cannot diverge. Without usable history (first touch), or when the
@@ -111,7 +111,8 @@
 //
 // History (all zero at first touch; the first group is cleared when the elastic contact ends):
 //   [0..2] delta_t, the tangential spring (m), rotated into the current tangent plane each step
-//   [3]    a, the contact radius of the last step (m), the start of the next step's iteration
+//   [3]    sqrt(a), the root of the last step's contact radius (m^(1/2)), the start of the next
+//          step's iteration (kept as the root the iteration works in: no square root per step)
 //   with rolling_model = epsd: 3 more, the rolling spring torque M^k (N m)
 //   with plasticity: 1 more, delta_p (m), from which delta_max = delta_0 + delta_p / lambda
 //   with a liquid bridge: 1 more, the bridge state (1 while a bridge exists)
@@ -373,8 +374,8 @@ class Jkr final : public abi::ContactModel {
         end_contact<options>(overlap, c.effective_radius, pull, n, history, out);
         return;
       }
-      const double s = jkr_detail::stable_root(c.effective_radius * elastic_overlap, adhesion_ * c.effective_radius,
-                                               std::sqrt(history[3]), nullptr);
+      const double s = jkr_detail::stable_root(c.effective_radius * elastic_overlap, adhesion_ * c.effective_radius, history[3], nullptr);
+      history[3] = s;
       a = s * s;
       f_elastic = two_thirds_youngs_ * a * (2.0 * elastic_overlap - adhesion_ * s);
     } else {
@@ -385,8 +386,8 @@ class Jkr final : public abi::ContactModel {
       }
       a = std::sqrt(c.effective_radius * elastic_overlap);
       f_elastic = 4.0 / 3.0 * youngs_ * a * elastic_overlap;
+      history[3] = std::sqrt(a);  // as with cohesion, though nothing here iterates from it
     }
-    history[3] = a;
 
     const double* v = c.relative_velocity;
     const double v_n = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];

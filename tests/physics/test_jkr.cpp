@@ -162,7 +162,7 @@ TEST_SUITE("jkr") {
           ++contacts;
           // Its contact radius is Hertz's.
           const double r_star = wall ? ri : ri * rj / (ri + rj);
-          CHECK(cohesionless.history()[3] == doctest::Approx(std::sqrt(r_star * overlap)).epsilon(1e-15));
+          CHECK(cohesionless.history()[3] == doctest::Approx(std::sqrt(std::sqrt(r_star * overlap))).epsilon(1e-15));  // sqrt(a)
           const Vec3 tangential = a.force - a.force.dot(normal) * normal;
           slipping += tangential.norm() >= 0.999999 * friction * 4.0 / 3.0 * tilth::plugin::effective_youngs_modulus(mi, mj) *
                                                   std::sqrt(r_star) * std::pow(overlap, 1.5) ? 1 : 0;
@@ -194,7 +194,7 @@ TEST_SUITE("jkr") {
     // Just inside delta_c: the stable-branch force, a solution of the overlap relation.
     const double inside = delta_c * (1.0 - 1e-9);
     const double f_inside = normal_force(inside);
-    const double a = probe.history()[3];
+    const double a = probe.history()[3] * probe.history()[3];  // the history keeps sqrt(a)
     CHECK(f_inside < 0.0);
     CHECK(std::abs(jkr::jkr_overlap(a, seed_r_star, seed_youngs, seed_gamma) - inside) <= 1e-12 * std::abs(delta_c));
     const long double expected = reference_force(reference_contact_radius(inside, seed_r_star, seed_youngs, seed_gamma), seed_r_star,
@@ -234,7 +234,7 @@ TEST_SUITE("jkr") {
     };
     const double scale = pi * seed_gamma * seed_r_star;
     CHECK(std::abs(force(delta_0)) <= 1e-12 * scale);
-    CHECK(probe.history()[3] == doctest::Approx(a_0).epsilon(1e-13));
+    CHECK(probe.history()[3] * probe.history()[3] == doctest::Approx(a_0).epsilon(1e-13));
     CHECK(force(delta_0 * (1.0 + 1e-6)) > 0.0);
     CHECK(force(delta_0 * (1.0 - 1e-6)) < 0.0);
   }
@@ -344,9 +344,10 @@ TEST_SUITE("jkr") {
       const auto out = probe.evaluate(overlap, Vec3::UnitZ(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), seed_radius, seed_radius,
                                       seed_mass, seed_mass, 1e-6);
       f_jkr = out.force.z();  // no normal velocity: the normal force is F_JKR
-      CHECK(std::abs(jkr::jkr_normal_force(h[3], seed_r_star, seed_youngs, seed_gamma) - f_jkr) <= 1e-12 * std::abs(pull_off));
+      const double contact_radius = h[3] * h[3];  // the history keeps sqrt(a)
+      CHECK(std::abs(jkr::jkr_normal_force(contact_radius, seed_r_star, seed_youngs, seed_gamma) - f_jkr) <= 1e-12 * std::abs(pull_off));
       // The spring is truncated to the limit.
-      const double s_t = 8.0 * tilth::plugin::effective_shear_modulus(soil, soil) * h[3];
+      const double s_t = 8.0 * tilth::plugin::effective_shear_modulus(soil, soil) * contact_radius;
       CHECK(std::abs(h[0]) * s_t == doctest::Approx(std::abs(out.force.x())).epsilon(1e-12));
       return std::hypot(out.force.x(), out.force.y());
     };

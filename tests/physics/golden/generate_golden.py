@@ -196,7 +196,8 @@ def jkr(case):
     torque_scale = norm(tau_i) + norm(tau_j) + force_scale * d(case["radius_i"])
     length = max(norm(delta_t), norm(history[:3]), norm(v_t) * d(case["time_step"]), mpf("1e-30"))
     regime = ("cohesive" if cohesive else "compressive") + (", slipping" if slipping else ", sticking")
-    return force, tau_i, tau_j, delta_t + [a], force_scale, torque_scale, [length] * 3 + [a], regime
+    # The last slot keeps sqrt(a), the start of the next step's iteration.
+    return force, tau_i, tau_j, delta_t + [sqrt(a)], force_scale, torque_scale, [length] * 3 + [sqrt(a)], regime
 
 
 # ---------------------------------------------------------------------------------------------
@@ -307,9 +308,9 @@ def jkr_cases():
          "floating-point test, so it is bracketed by this case and the next",
          jkr_base(overlap=dc * (1 - 1e-9))),
         ("delta_c_beyond", "just beyond delta_c (1e-9 relative): no force, history cleared",
-         jkr_base(overlap=dc * (1 + 1e-9), history=[1e-8, 2e-8, 0.0, 2.26e-5])),
+         jkr_base(overlap=dc * (1 + 1e-9), history=[1e-8, 2e-8, 0.0, float(sqrt(d(2.26e-5)))])),
         ("far_beyond_delta_c", "twice delta_c: no force, history cleared",
-         jkr_base(overlap=2 * dc, relative_velocity=[0.0, 0.0, 0.1], history=[1e-8, 2e-8, 0.0, 3e-5])),
+         jkr_base(overlap=2 * dc, relative_velocity=[0.0, 0.0, 0.1], history=[1e-8, 2e-8, 0.0, float(sqrt(d(3e-5)))])),
         ("zero_overlap", "touching exactly: F = -8/3 pi gamma R*", jkr_base(overlap=0.0)),
         ("force_minimum", "where the stable branch has its force minimum, -3 pi gamma R*",
          jkr_base(overlap=float(delta_min_force))),
@@ -318,7 +319,7 @@ def jkr_cases():
         ("small_overlap", "compressive but still cohesive at 1e-6 m", jkr_base(overlap=1e-6)),
         ("large_overlap", "large overlap 5e-5 m, far into the Hertz-like regime", jkr_base(overlap=5e-5)),
         ("large_overlap_from_history", "as large_overlap, iterated from a previous contact radius 10 % low",
-         jkr_base(overlap=5e-5, history=[0.0, 0.0, 0.0, 0.9 * a_guess_large])),
+         jkr_base(overlap=5e-5, history=[0.0, 0.0, 0.0, float(sqrt(d(0.9 * a_guess_large)))])),
         ("gap_approaching_damped", "in the gap, approaching: damping from S_n = 2 E* a",
          jkr_base(overlap=0.3 * dc, relative_velocity=[0.0, 0.0, -0.2])),
         ("receding_damped", "overlapping, separating", jkr_base(overlap=4e-6, relative_velocity=[0.0, 0.0, 0.15])),
@@ -349,7 +350,7 @@ def jkr_cases():
          jkr_base(material_j=CLAY, overlap=3e-6, normal=OBLIQUE, relative_velocity=[-0.01, 0.03, 0.02],
                   angular_velocity_i=[0.0, 5.0, 0.0], angular_velocity_j=[1.0, 1.0, 1.0],
                   radius_j=1.2e-3, mass_j=sphere_mass(CLAY, 1.2e-3), time_step=5e-6,
-                  history=[1e-7, 2e-7, -1e-7, 4e-5],
+                  history=[1e-7, 2e-7, -1e-7, float(sqrt(d(4e-5)))],
                   parameters={"restitution": 0.8, "friction": 0.7, "rolling_friction": 0.05, "surface_energy": 1.5})),
         ("wall_gap", "sphere near a steel wall, across the gap (radius_j = 0, R* = R_i), rolling",
          jkr_base(**wall, overlap=0.6 * float(delta_c_wall), relative_velocity=[0.05, 0.0, 0.02],
@@ -432,7 +433,7 @@ def main():
     write("hertz_mindlin", hertz_mindlin_cases(), hertz_mindlin,
           ["Hertz-Mindlin (no slip) with constant directional rolling torque. History: delta_t (3)."])
     write("jkr", jkr_cases(), jkr,
-          ["Hertz-Mindlin with JKR cohesion (EDEM formulation). History: delta_t (3), contact radius a.",
+          ["Hertz-Mindlin with JKR cohesion (EDEM formulation). History: delta_t (3), sqrt(a) of the contact radius a.",
            "Seed material (G = 1.15e7 Pa, nu = 0.41, R = 1.5 mm, gamma = 0.4 J/m^2) unless a case says",
            "otherwise: delta_c = -1.733e-6 m, zero-force overlap +2.107e-6 m."])
 

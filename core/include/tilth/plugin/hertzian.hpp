@@ -20,33 +20,38 @@ namespace tilth::plugin {
 struct TangentialSpring {
   // `stiffness` S_t (N/m), `damping_coefficient` 2 sqrt(5/6) beta sqrt(S_t m*) (N s/m, <= 0
   // because beta <= 0), `limit` mu |F| (N).
+  // The vectors are copied in and written back once: through the pointers (which may alias, as
+  // far as the compiler knows) every update would be a store and a reload.
   static inline void apply(const double n[3], const double v_t[3], double dt, double stiffness, double damping_coefficient,
-                    double limit, double* delta_t, double* force) noexcept {
+                           double limit, double* delta_t, double* force) noexcept {
+    const double nx = n[0], ny = n[1], nz = n[2];
+    const double vx = v_t[0], vy = v_t[1], vz = v_t[2];
+    double dx = delta_t[0], dy = delta_t[1], dz = delta_t[2];
     // Rotate the stored displacement into the current tangent plane, keeping its length.
-    const double old_length_sq = delta_t[0] * delta_t[0] + delta_t[1] * delta_t[1] + delta_t[2] * delta_t[2];
-    const double along_n = delta_t[0] * n[0] + delta_t[1] * n[1] + delta_t[2] * n[2];
-    for (int k = 0; k < 3; ++k) delta_t[k] -= along_n * n[k];
-    const double new_length_sq = delta_t[0] * delta_t[0] + delta_t[1] * delta_t[1] + delta_t[2] * delta_t[2];
+    const double old_length_sq = dx * dx + dy * dy + dz * dz;
+    const double along_n = dx * nx + dy * ny + dz * nz;
+    dx -= along_n * nx, dy -= along_n * ny, dz -= along_n * nz;
+    const double new_length_sq = dx * dx + dy * dy + dz * dz;
     // Keep the length: the factor sqrt(old/new) is 1 + (old - new) / (2 new) to 1e-13 for the
     // tiny turns of one step, which saves the square root in the common case.
     if (new_length_sq > 0.0 && new_length_sq != old_length_sq) {
       const double change = (old_length_sq - new_length_sq) / new_length_sq;
       const double rescale = std::abs(change) < 1e-6 ? 1.0 + 0.5 * change : std::sqrt(old_length_sq / new_length_sq);
-      for (int k = 0; k < 3; ++k) delta_t[k] *= rescale;
+      dx *= rescale, dy *= rescale, dz *= rescale;
     }
-    for (int k = 0; k < 3; ++k) delta_t[k] += v_t[k] * dt;
-    double f_t[3];
-    for (int k = 0; k < 3; ++k) f_t[k] = -stiffness * delta_t[k] + damping_coefficient * v_t[k];
-    const double f_t_norm_sq = f_t[0] * f_t[0] + f_t[1] * f_t[1] + f_t[2] * f_t[2];
+    dx += vx * dt, dy += vy * dt, dz += vz * dt;
+    double fx = -stiffness * dx + damping_coefficient * vx;
+    double fy = -stiffness * dy + damping_coefficient * vy;
+    double fz = -stiffness * dz + damping_coefficient * vz;
+    const double f_t_norm_sq = fx * fx + fy * fy + fz * fz;
     if (f_t_norm_sq > limit * limit) {  // sliding: the only case that needs the norm itself
       const double scale = limit / std::sqrt(f_t_norm_sq);
       const double compliance = stiffness > 0.0 ? 1.0 / stiffness : 0.0;
-      for (int k = 0; k < 3; ++k) {
-        f_t[k] *= scale;
-        delta_t[k] = -f_t[k] * compliance;
-      }
+      fx *= scale, fy *= scale, fz *= scale;
+      dx = -fx * compliance, dy = -fy * compliance, dz = -fz * compliance;
     }
-    for (int k = 0; k < 3; ++k) force[k] += f_t[k];
+    delta_t[0] = dx, delta_t[1] = dy, delta_t[2] = dz;
+    force[0] += fx, force[1] += fy, force[2] += fz;
   }
 };
 
