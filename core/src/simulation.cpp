@@ -136,6 +136,9 @@ struct Source {
   MaterialId material;
 };
 
+// A particle slot that does not exist (of an id with no slot in the old list).
+constexpr auto absent_slot = std::numeric_limits<std::uint32_t>::max();
+
 // Splits [0, n) into `parts` contiguous ranges; range `k` is [begin, end).
 std::pair<std::size_t, std::size_t> chunk(std::size_t n, int parts, int k) {
   const auto p = static_cast<std::size_t>(parts), i = static_cast<std::size_t>(k);
@@ -177,14 +180,18 @@ struct SpinPolicy {
 };
 
 // From OMP_WAIT_POLICY, as OpenMP reads it: PASSIVE sleeps at once, ACTIVE spins and never
-// sleeps (for a machine kept for this run); otherwise spinning adapts, up to 50 us.
+// sleeps (for a machine kept for this run); otherwise spinning adapts, up to 500 us. On these
+// virtual machines a futex sleep and wake-up costs tens of microseconds, and the stepping
+// thread's serial work (a rebuild's join, the wall contacts' merge) often outlasts 50 us: with
+// that limit a pour's threads slept 2.5 times a step, and the 500 us limit made a 2-thread pour
+// 3.6 % faster (as fast as ACTIVE), while a descheduled partner still halves it to nothing.
 std::int64_t spin_limit_ns() {
   std::string policy;
   if (const char* value = std::getenv("OMP_WAIT_POLICY"); value != nullptr)
     for (const char* c = value; *c != '\0'; ++c) policy += static_cast<char>(std::tolower(static_cast<unsigned char>(*c)));
   if (policy == "passive") return 0;
   if (policy == "active") return -1;
-  return 50'000;
+  return 500'000;
 }
 
 // The barrier of the step's parallel region. A thread that arrives early spins for a while,
@@ -265,6 +272,12 @@ struct WallApplied {
   Vec3 force, torque;
 };
 
+// A wall contact's force on its body (subtracted) and torque about the body's position (added).
+struct BodyApplied {
+  GeometryId geometry;
+  Vec3 force, torque;
+};
+
 }  // namespace
 
 struct Simulation::Impl {
@@ -324,10 +337,14 @@ struct Simulation::Impl {
   std::vector<abi::NewParticle> fresh = std::vector<abi::NewParticle>(256);
 
   std::vector<std::vector<Batch>> pair_batches;  // [thread][pair type]
-  std::vector<Batch> wall_batches;               // [pair type]
+  std::vector<std::vector<Batch>> wall_batches;  // [thread][pair type]
   std::vector<std::size_t> active_by_thread;
   std::size_t active_pairs = 0;
-  std::vector<WallApplied> wall_applied;  // this force computation's, in the order they are added
+  std::vector<std::uint32_t> wall_order;       // this step's wall contacts by pair type, then contact
+  std::vector<std::uint32_t> wall_type_start;  // [type] its first entry in wall_order
+  std::vector<std::uint32_t> wall_type_fill;   // scratch of the counting sort
+  std::vector<WallApplied> wall_applied;       // [wall_order entry] on the particle, in that order
+  std::vector<BodyApplied> body_applied;       // [wall_order entry] on the body
   bool forces_valid = false;
 
   // The step's parallel region (Simulation::advance): spinning at its barriers after parallel
@@ -504,7 +521,7 @@ void Simulation::initialise() {
   impl.skin = settings_.skin > 0.0 ? settings_.skin : 0.2 * min_radius;
   impl.threads = std::max(1, settings_.threads);
   impl.pair_batches.assign(static_cast<std::size_t>(impl.threads), std::vector<Batch>(impl.pair_table.size()));
-  impl.wall_batches.assign(impl.pair_table.size(), Batch{});
+  impl.wall_batches.assign(static_cast<std::size_t>(impl.threads), std::vector<Batch>(impl.pair_table.size()));
   impl.active_by_thread.assign(static_cast<std::size_t>(impl.threads), 0);
   impl.detected_by_thread.assign(static_cast<std::size_t>(impl.threads), {});
   impl.surface_scratch.assign(static_cast<std::size_t>(impl.threads), std::vector<abi::SurfaceContact>(8));
@@ -525,14 +542,16 @@ double effective(double a, double b) { return a * b / (a + b); }
 
 }  // namespace
 
-void Simulation::step() {
+void Simulation::step() { step(1); }
+
+void Simulation::step(std::uint64_t count) {
   initialise();
-  advance(1, nullptr);
+  advance(count, nullptr);
 }
 
 // Advances `steps` steps inside ONE OpenMP parallel region, calling the observers after each.
-// Per step the team meets at three barriers of its own (StepBarrier), four when a source is
-// active, six when the neighbour list is rebuilt, and two more between steps with observers:
+// Per step the team meets at four barriers of its own (StepBarrier), five when a source is
+// active, nine when the neighbour list is rebuilt, and two more between steps with observers:
 //   1  each thread, on its own contiguous range of particles: the wall forces of the last
 //      force computation, the second half kick of the previous step (when there was one), the
 //      first half kick, the drift and its largest displacement since the last rebuild; the
@@ -540,12 +559,18 @@ void Simulation::step() {
 //   S  only when needed: the stepping thread lets the sources emit and, when the list is due,
 //      bins the particles for it.                                                 -> barrier S
 //   R  only on a rebuild: the team builds the new list's rows, blocks taken in turn -> barrier R;
-//      the stepping thread joins them and carries the contacts over               -> barrier R2
+//      the stepping thread joins them                                             -> barrier R2;
+//      the team carries the contacts over, a range of particles each              -> barrier R3;
+//      the stepping thread decides who sums what while the last thread finds the
+//      bodies' candidate particles                                                -> barrier R4
 //   2  pair forces over a range of slots, added at once to the particles all of whose slots
 //      are in the range (on one thread: nearly all); wall contact detection over a range of
 //      each body's candidates.                                                    -> barrier B
-//   3  the stepping thread computes the wall contacts (they are few) while the others, and then
-//      it, gather the other particles' pair forces over blocks taken in turn.     -> barrier C
+//   3  the stepping thread merges the detected wall contacts while the others gather the
+//      other particles' pair forces over blocks taken in turn                     -> barrier W;
+//      the team computes the wall contacts, a contiguous part each, and gathers what is left
+//                                                                                 -> barrier C;
+//      the stepping thread sums the bodies' wall forces.
 //   with observers, before the next step: wall forces and second half kick (as at the end)
 //                                                      -> barrier K, observers -> barrier O
 // After the last step each thread adds the wall forces and the second half kick for its
@@ -668,12 +693,12 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
          b = impl.row_block_next.fetch_add(1, std::memory_order_relaxed))
       impl.neighbours.build_rows(b, p.position, p.radius, impl.max_range + impl.skin, &p.id, cursor, impl.row_blocks[b]);
   };
-  auto finish_rebuild = [&](int team) {
+  // finish_rebuild in three parts: join_rebuild (the stepping thread) joins the rows and sizes
+  // the pair arrays; carry_contacts (every thread, a range of particles) carries the contacts
+  // over; then, at once, the stepping thread decides who sums what (end_rebuild) and the last
+  // thread of the team finds the bodies' candidates (find_wall_candidates).
+  auto join_rebuild = [&] {
     impl.neighbours.join(impl.row_blocks);
-    const std::vector<std::uint32_t>& old_row_start = impl.old_row_start;
-    const std::vector<std::uint32_t>& old_partner = impl.old_partner;
-    const std::vector<double>& old_history = impl.old_history;
-    const std::vector<std::uint8_t>& old_active = impl.old_active;
     const auto& list = impl.neighbours;
     const std::size_t pairs = list.pair_count(), n = p.size();
     impl.pair_history.assign(pairs * stride, 0.0);
@@ -693,37 +718,50 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       std::vector<std::uint32_t> fill(impl.incoming_start.begin(), impl.incoming_start.end() - 1);
       for (std::size_t s = 0; s < pairs; ++s) impl.incoming_slot[fill[list.partner[s]]++] = static_cast<std::uint32_t>(s);
     }
-    // A new pair (i, j) continues an old contact when both particles were in the old list and
-    // were partners there: in the row of the same (lower-id) particle, as the list orders
-    // pairs by id (rows sorted by partner: a short search in the old row).
-    if (!old_active.empty()) {
-      constexpr auto absent = std::numeric_limits<std::uint32_t>::max();
+    if (!impl.old_active.empty()) {
       auto& old_slot = impl.old_slot_of_id;
-      old_slot.assign(p.next_id(), absent);
+      old_slot.assign(p.next_id(), absent_slot);
       for (std::size_t k = 0; k < impl.id_at_build.size(); ++k) old_slot[impl.id_at_build[k]] = static_cast<std::uint32_t>(k);
-      for (std::size_t i = 0; i < n; ++i) {
-        const std::uint32_t oi = old_slot[p.id[i]];
-        if (oi == absent) continue;
-        for (std::uint32_t s = list.row_start[i]; s < list.row_start[i + 1]; ++s) {
-          const std::uint32_t oj = old_slot[p.id[list.partner[s]]];
-          if (oj == absent) continue;
-          const auto row_begin = old_partner.begin() + old_row_start[oi], row_end = old_partner.begin() + old_row_start[oi + 1];
-          const auto found = std::lower_bound(row_begin, row_end, oj);
-          if (found == row_end || *found != oj) continue;
-          const auto old = static_cast<std::size_t>(found - old_partner.begin());
-          if (old_active[old] == 0) continue;
-          std::copy_n(old_history.data() + old * stride, stride, impl.pair_history.data() + s * stride);
-          impl.pair_active[s] = 1;
-        }
+    }
+  };
+  // A new pair (i, j) continues an old contact when both particles were in the old list and
+  // were partners there: in the row of the same (lower-id) particle, as the list orders
+  // pairs by id (rows sorted by partner: a short search in the old row).
+  auto carry_contacts = [&](int t, int team) {
+    if (impl.old_active.empty()) return;
+    const std::vector<std::uint32_t>& old_row_start = impl.old_row_start;
+    const std::vector<std::uint32_t>& old_partner = impl.old_partner;
+    const std::vector<double>& old_history = impl.old_history;
+    const std::vector<std::uint8_t>& old_active = impl.old_active;
+    const auto& old_slot = impl.old_slot_of_id;
+    const auto& list = impl.neighbours;
+    const auto [begin, end] = chunk(p.size(), team, t);
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::uint32_t oi = old_slot[p.id[i]];
+      if (oi == absent_slot) continue;
+      for (std::uint32_t s = list.row_start[i]; s < list.row_start[i + 1]; ++s) {
+        const std::uint32_t oj = old_slot[p.id[list.partner[s]]];
+        if (oj == absent_slot) continue;
+        const auto row_begin = old_partner.begin() + old_row_start[oi], row_end = old_partner.begin() + old_row_start[oi + 1];
+        const auto found = std::lower_bound(row_begin, row_end, oj);
+        if (found == row_end || *found != oj) continue;
+        const auto old = static_cast<std::size_t>(found - old_partner.begin());
+        if (old_active[old] == 0) continue;
+        std::copy_n(old_history.data() + old * stride, stride, impl.pair_history.data() + s * stride);
+        impl.pair_active[s] = 1;
       }
     }
-    // Geometry candidates: particles that can touch a body before the next rebuild.
-    impl.wall_candidates.assign(geometry_.size(), {});
+  };
+  // Geometry candidates: particles that can touch a body before the next rebuild.
+  auto find_wall_candidates = [&] {
+    const std::size_t n = p.size();
+    impl.wall_candidates.resize(geometry_.size());
     impl.pose_at_build.clear();
     for (GeometryId g = 0; g < geometry_.size(); ++g) {
       const GeometryBody& body = geometry_[g];
       impl.pose_at_build.emplace_back(body.position, body.orientation);
       auto& candidates = impl.wall_candidates[g];
+      candidates.clear();
       // An unbounded body that moves (a tilting plane) is checked against everything.
       const bool check_all = body_moves(body) && !bounded(body);
       double lower[3], upper[3];
@@ -744,6 +782,8 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       std::sort(candidates.begin(), candidates.end(), [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
     }
     impl.position_at_build = p.position;
+  };
+  auto end_rebuild = [&](int team) {
     impl.id_at_build = p.id;
     impl.rebuild_needed = false;
     ++rebuilds_;
@@ -758,7 +798,10 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
   auto rebuild = [&](int team) {
     begin_rebuild();
     build_row_blocks(0);
-    finish_rebuild(team);
+    join_rebuild();
+    carry_contacts(0, 1);
+    find_wall_candidates();
+    end_rebuild(team);
   };
 
   // Bounded bodies move a point of theirs at most |dx| + |dtheta| * (their extent).
@@ -925,14 +968,16 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     }
   };
 
-  // The wall contacts of this step, on the stepping thread (phase 3, beside the gather): their
-  // forces and torques on the particles go to wall_applied, by material pair then contact, the
-  // order in which they are added to the particles (in phase 1, or at the end).
-  auto wall_contacts = [&](int team) {
+  // The wall contacts of this step (phase 3, beside the gather), in two parts. wall_merge (the
+  // stepping thread) joins the threads' detected contacts in (body, particle, element) order,
+  // carries their history over and orders them by material pair, then contact: the order in
+  // which their forces are added to the particles (in phase 1, or at the end) and to the bodies.
+  // wall_compute (every thread, a contiguous part of that order) computes them; each contact is
+  // computed on its own, so the split changes no result.
+  auto wall_merge = [&](int team) {
     impl.active_pairs = 0;
     for (std::size_t u = 0; u < static_cast<std::size_t>(team); ++u) impl.active_pairs += impl.active_by_thread[u];
 
-    // Wall contacts in (body, particle, element) order, whatever the thread count.
     auto& detected = impl.detected;
     detected.clear();
     for (GeometryId g = 0; g < geometry_.size(); ++g)
@@ -951,10 +996,51 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
         copy_history(impl.wall_history.data() + old * stride, stride, impl.next_wall_history.data() + c * stride);
       impl.next_wall_contacts.push_back(detected[c].key);
     }
-    for (auto& batch : impl.wall_batches) batch.prepare(detected.size(), stride);
     impl.to_world.clear();
     for (const auto& body : geometry_) impl.to_world.push_back(body.orientation.toRotationMatrix());
-    for (std::size_t c = 0; c < detected.size(); ++c) {
+    // By pair type (a counting sort), contacts ascending within each.
+    auto& order = impl.wall_order;
+    auto& first = impl.wall_type_start;
+    first.assign(impl.pair_table.size() + 1, 0);
+    auto type_of = [&](const WallContact& contact) { return p.material[contact.slot] * n_materials + geometry_[contact.geometry].material; };
+    for (const DetectedContact& d : detected) ++first[type_of(d.key) + 1];
+    for (std::size_t type = 0; type + 1 < first.size(); ++type) first[type + 1] += first[type];
+    order.resize(detected.size());
+    {
+      std::vector<std::uint32_t>& fill = impl.wall_type_fill;
+      fill.assign(first.begin(), first.end() - 1);
+      for (std::size_t c = 0; c < detected.size(); ++c) order[fill[type_of(detected[c].key)]++] = static_cast<std::uint32_t>(c);
+    }
+    impl.wall_applied.resize(detected.size());
+    impl.body_applied.resize(detected.size());
+    impl.forces_valid = true;
+  };
+  auto wall_compute = [&](int t, int team) {
+    const auto& detected = impl.detected;
+    const auto& order = impl.wall_order;
+    const auto [begin, end] = chunk(order.size(), team, t);
+    auto& batches = impl.wall_batches[static_cast<std::size_t>(t)];
+    const std::size_t capacity = std::min<std::size_t>(end - begin, pair_batch_capacity);
+    for (auto& batch : batches) batch.prepare(capacity, stride);
+    auto flush = [&](std::size_t type) {
+      Batch& batch = batches[type];
+      batch.compute(*impl.pair_table[type]->model, dt, stride);
+      for (std::size_t b = 0; b < batch.count; ++b) {
+        const std::size_t at = batch.contact[b], c = order[at];
+        copy_history(batch.history.data() + b * stride, stride, impl.next_wall_history.data() + c * stride);
+        const WallContact& contact = detected[c].key;
+        const GeometryBody& body = geometry_[contact.geometry];
+        const std::size_t k = contact.slot;
+        const Vec3 f = Batch::vector(batch.force, b);
+        const Vec3 normal = Batch::vector(batch.normal, b);
+        impl.wall_applied[at] = {static_cast<std::uint32_t>(k), f, Batch::vector(batch.torque_i, b) - batch.arm_i[b] * normal.cross(f)};
+        const Vec3 point = p.position[k] - batch.arm_i[b] * normal;
+        impl.body_applied[at] = {contact.geometry, f, (point - body.position).cross(-f) + Batch::vector(batch.torque_j, b)};
+      }
+      batch.count = 0;
+    };
+    for (std::size_t at = begin; at < end; ++at) {
+      const std::size_t c = order[at];
       const WallContact& contact = detected[c].key;
       const GeometryBody& body = geometry_[contact.geometry];
       const Eigen::Matrix3d& rotation = impl.to_world[contact.geometry];
@@ -964,34 +1050,25 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       const Vec3 normal = rotation * Vec3(s.normal[0], s.normal[1], s.normal[2]);
       const double arm = p.radius[k] - s.overlap;
       const Vec3 relative = p.velocity[k] - arm * p.angular_velocity[k].cross(normal) - body.surface_velocity(point);
-      impl.wall_batches[p.material[k] * n_materials + body.material].add(
-          static_cast<std::uint32_t>(c), s.overlap, normal, relative, p.angular_velocity[k], body.angular_velocity, p.radius[k], 0.0,
-          p.radius[k], p.mass[k], arm, 0.0, impl.next_wall_history.data() + c * stride, stride);
+      const std::size_t type = p.material[k] * n_materials + body.material;
+      batches[type].add(static_cast<std::uint32_t>(at), s.overlap, normal, relative, p.angular_velocity[k], body.angular_velocity,
+                        p.radius[k], 0.0, p.radius[k], p.mass[k], arm, 0.0, impl.next_wall_history.data() + c * stride, stride);
+      if (batches[type].count == capacity) flush(type);
     }
+    for (std::size_t type = 0; type < batches.size(); ++type)
+      if (batches[type].count > 0) flush(type);
+  };
+  // The bodies' forces from this step's wall contacts, in the order above (the stepping thread,
+  // after barrier C; only it reads them before the next force computation).
+  auto wall_finish = [&] {
     for (auto& body : geometry_) body.force.setZero(), body.torque.setZero();
-    impl.wall_applied.clear();
-    for (std::size_t type = 0; type < impl.wall_batches.size(); ++type) {
-      Batch& batch = impl.wall_batches[type];
-      if (batch.count == 0) continue;
-      batch.compute(*impl.pair_table[type]->model, dt, stride);
-      for (std::size_t b = 0; b < batch.count; ++b) {
-        const std::size_t c = batch.contact[b];
-        copy_history(batch.history.data() + b * stride, stride, impl.next_wall_history.data() + c * stride);
-        const WallContact& contact = detected[c].key;
-        GeometryBody& body = geometry_[contact.geometry];
-        const std::size_t k = contact.slot;
-        const Vec3 f = Batch::vector(batch.force, b);
-        const Vec3 normal = Batch::vector(batch.normal, b);
-        const Vec3 torque = Batch::vector(batch.torque_i, b) - batch.arm_i[b] * normal.cross(f);
-        impl.wall_applied.push_back({static_cast<std::uint32_t>(k), f, torque});
-        const Vec3 point = p.position[k] - batch.arm_i[b] * normal;
-        body.force -= f;
-        body.torque += (point - body.position).cross(-f) + Batch::vector(batch.torque_j, b);
-      }
+    for (const BodyApplied& applied : impl.body_applied) {
+      GeometryBody& body = geometry_[applied.geometry];
+      body.force -= applied.force;
+      body.torque += applied.torque;
     }
     std::swap(impl.wall_contacts, impl.next_wall_contacts);
     std::swap(impl.wall_history, impl.next_wall_history);
-    impl.forces_valid = true;
   };
 
   // Half kicks of particle k: `twice` the second of the previous step and the first of this
@@ -1029,9 +1106,10 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
 
   const bool observe = !impl.observers.empty();
   std::exception_ptr error;  // the first exception of the stepping thread, rethrown after the region
+  std::exception_ptr candidates_error;  // of the thread that finds the bodies' candidates
   // Set by the stepping thread and read by all after the next barrier; one flag per phase, so
   // that none is written while another thread may still be reading it.
-  bool failed_start = false, failed_a = false, failed_s = false, failed_r = false, failed_c = false, failed_o = false;
+  bool failed_start = false, failed_a = false, failed_s = false, failed_r = false, failed_w = false, failed_c = false, failed_o = false;
   bool rebuild_flagged = false, sources_active = false, moved = false;  // phase 1 -> after A
   bool rebuilding = false;                                              // phase S -> after S
   auto guarded = [&](bool& failed, auto&& work) {
@@ -1057,13 +1135,22 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       if (t == 0) impl.gather_next.store(0, std::memory_order_relaxed);
       pair_forces_and_detection(t, team);
       sync(impl.phase_spin);  // B
-      if (t == 0) guarded(failed_c, [&] { wall_contacts(team); });
       const std::size_t n = impl.gathered.size();
       constexpr std::size_t block = 512;
-      for (std::size_t begin = impl.gather_next.fetch_add(block, std::memory_order_relaxed); begin < n;
-           begin = impl.gather_next.fetch_add(block, std::memory_order_relaxed))
-        gather(begin, std::min(n, begin + block));
+      auto gather_blocks = [&] {
+        for (std::size_t begin = impl.gather_next.fetch_add(block, std::memory_order_relaxed); begin < n;
+             begin = impl.gather_next.fetch_add(block, std::memory_order_relaxed))
+          gather(begin, std::min(n, begin + block));
+      };
+      // The others gather while the stepping thread merges the wall contacts.
+      if (t == 0) guarded(failed_c, [&] { wall_merge(team); });
+      else gather_blocks();
+      sync(impl.phase_spin);  // W
+      if (failed_c) return;
+      wall_compute(t, team);
+      gather_blocks();
       sync(impl.phase_spin);  // C
+      if (t == 0) wall_finish();
     };
     // The wall forces of the last force computation and the second half kick, for this
     // thread's particles (and the bodies, on the stepping thread).
@@ -1154,10 +1241,23 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
                 e = nullptr;
               }
               if (first) std::rethrow_exception(first);
-              finish_rebuild(team);
+              join_rebuild();
             });
           sync(impl.serial_spin);  // R2
           if ((failed = failed_r)) break;
+          carry_contacts(t, team);
+          sync(impl.phase_spin);  // R3
+          if (t == 0) guarded(failed_r, [&] { end_rebuild(team); });
+          if (t == team - 1) {  // perhaps not the stepping thread: an exception slot of its own
+            try {
+              find_wall_candidates();
+            } catch (...) {
+              candidates_error = std::current_exception();
+              failed_w = true;
+            }
+          }
+          sync(impl.serial_spin);  // R4
+          if ((failed = failed_r || failed_w)) break;
         }
       }
       if (t == 0 && particle_steps != nullptr) *particle_steps += static_cast<double>(p.size());
@@ -1180,6 +1280,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     if (!failed && kick_pending) finish_step(walls_pending);
   }
   if (error) std::rethrow_exception(error);
+  if (candidates_error) std::rethrow_exception(candidates_error);
   if (observe)
     for (auto& observer : impl.observers) observer->on_step(*this);
 }

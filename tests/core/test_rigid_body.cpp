@@ -75,3 +75,48 @@ TEST_SUITE("rigid_body") {
     CHECK(-sim.geometry()[floor].force.z() == doctest::Approx(sim.particles().mass[0] * 9.81).epsilon(0.05));
   }
 }
+
+TEST_SUITE("rigid_body") {
+  // A rod dropped through a bed of spheres on a floor: every wall contact (floor and rod) is
+  // computed by the team, a part each, and the bodies' forces summed in one order after, so the
+  // rod's path is the same bit for bit on 1, 2 and 3 threads, and step(count) is count steps.
+  TEST_CASE("a rod dropped through a bed moves the same for any thread count and with step(count)") {
+    auto drop = [](int threads, bool batched) {
+      tilth::testing::SoilWorld world({"hertz_mindlin", {}}, 0.5, 0.5, 0.0);
+      auto& sim = *world.simulation;
+      sim.settings().gravity = Vec3(0, 0, -9.81);
+      sim.settings().time_step = 1e-5;
+      sim.settings().threads = threads;
+      sim.settings().sort_particles = true;
+      const double radius = 1.5e-3;
+      for (int i = 0; i < 8; ++i)
+        for (int j = 0; j < 8; ++j)
+          for (int k = 0; k < 3; ++k)
+            sim.add_particle(Vec3((i - 3.5) * 3.1e-3 + 1e-5 * k, (j - 3.5) * 3.1e-3, radius + k * 3.1e-3), radius, world.soil);
+      world.add_plane(Vec3::Zero(), Vec3::UnitZ());
+      auto body = rod(world.wall, 5.56e-3);
+      body.position = Vec3(0.5e-3, 0, 0.02);  // its tip, 11 mm above the bed
+      body.velocity = Vec3(0, 0, -1.0);
+      const auto id = sim.add_geometry(std::move(body));
+      constexpr int steps = 3000;
+      if (batched) sim.step(steps);
+      else
+        for (int k = 0; k < steps; ++k) sim.step();
+      const auto& rod_body = sim.geometry()[id];
+      return std::tuple(rod_body.position, rod_body.velocity, rod_body.force, sim.particles().position, sim.wall_contact_count());
+    };
+    const auto one = drop(1, false);
+    const auto& [position, velocity, force, particles, wall_contacts] = one;
+    // In free fall it would be at 1.29 m/s; the loose bed (its top at 9.2 mm) slows it to about
+    // 0.96 m/s as the rod pushes through (bodies do not touch each other: not the floor).
+    MESSAGE("rod tip at ", position.z(), " m, ", velocity.z(), " m/s, ", force.z(), " N; wall contacts ", wall_contacts);
+    CHECK(position.z() < 0.009);
+    CHECK(velocity.z() > -1.2);
+    CHECK(velocity.z() < 0.0);
+    CHECK(wall_contacts > 20);  // the floor holds the first layer
+    CHECK(drop(2, false) == one);
+    CHECK(drop(3, false) == one);
+    CHECK(drop(1, true) == one);
+    CHECK(drop(2, true) == one);
+  }
+}

@@ -179,8 +179,7 @@ ExperimentResult run_funnel(const ResolvedParameters& p, std::uint64_t seed, con
   std::string stop_reason;
   std::size_t in_funnel = 0;
   while (stop_reason.empty()) {
-    sim.step();
-    if (sim.step_count() % check_steps != 0) continue;
+    sim.step(check_steps - sim.step_count() % check_steps);  // to the next check
     const auto& particles = sim.particles();
     in_funnel = 0;
     for (std::size_t k = 0; k < particles.size(); ++k) in_funnel += particles.position[k].z() > f.outlet_height && !is_glued(particles, k) ? 1 : 0;

@@ -93,6 +93,9 @@ class Simulation {
   // first step; call it earlier to read time_step().
   void initialise();
   void step();
+  // Advances `count` steps, the observers called after each, in one parallel region: cheaper
+  // than `count` calls of step() on several threads, and the same bit for bit.
+  void step(std::uint64_t count);
   RunResult run(const StopConditions& stop);
 
   [[nodiscard]] ParticleStore& particles() { return particles_; }
