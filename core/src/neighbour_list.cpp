@@ -7,6 +7,8 @@
 #include <limits>
 #include <utility>
 
+#include "vector_growth.hpp"
+
 namespace tilth {
 
 void NeighbourList::bin(const std::vector<Vec3>& position, const std::vector<double>& radius, double extra) {
@@ -160,6 +162,7 @@ void NeighbourList::build_rows(std::size_t block, const std::vector<Vec3>& posit
 void NeighbourList::join(const std::vector<RowBlock>& blocks) {
   std::size_t pairs = 0;
   for (const RowBlock& b : blocks) pairs += b.partner.size();
+  detail::reserve_with_headroom(partner, pairs);
   partner.resize(pairs);
   std::size_t slot = 0, at = 0;
   for (const RowBlock& b : blocks) {

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cctype>
 #include <chrono>
@@ -19,6 +20,7 @@
 #include <utility>
 
 #include "tilth/error.hpp"
+#include "vector_growth.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -701,11 +703,14 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     impl.neighbours.join(impl.row_blocks);
     const auto& list = impl.neighbours;
     const std::size_t pairs = list.pair_count(), n = p.size();
-    impl.pair_history.assign(pairs * stride, 0.0);
-    impl.pair_active.assign(pairs, 0);
-    impl.pair_force.assign(3 * pairs, 0.0);
-    impl.pair_torque_i.assign(3 * pairs, 0.0);
-    impl.pair_torque_j.assign(3 * pairs, 0.0);
+    detail::assign_with_headroom(impl.pair_history, pairs * stride, 0.0);
+    detail::assign_with_headroom(impl.pair_active, pairs, std::uint8_t{0});
+    // Written by each step before any read (a contact's flush, or its end).
+    for (auto* pair_vector : {&impl.pair_force, &impl.pair_torque_i, &impl.pair_torque_j}) {
+      detail::reserve_with_headroom(*pair_vector, 3 * pairs);
+      pair_vector->resize(3 * pairs);
+    }
+    detail::reserve_with_headroom(impl.pair_row, pairs);
     impl.pair_row.resize(pairs);
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t s = list.row_start[i]; s < list.row_start[i + 1]; ++s) impl.pair_row[s] = static_cast<std::uint32_t>(i);
@@ -713,6 +718,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     impl.incoming_start.assign(n + 1, 0);
     for (std::uint32_t j : list.partner) ++impl.incoming_start[j + 1];
     for (std::size_t j = 0; j < n; ++j) impl.incoming_start[j + 1] += impl.incoming_start[j];
+    detail::reserve_with_headroom(impl.incoming_slot, pairs);
     impl.incoming_slot.resize(pairs);
     {
       std::vector<std::uint32_t> fill(impl.incoming_start.begin(), impl.incoming_start.end() - 1);
@@ -787,11 +793,8 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     impl.id_at_build = p.id;
     impl.rebuild_needed = false;
     ++rebuilds_;
-    // The old list's memory goes, as the new one's would between rebuilds.
-    impl.old_row_start = {};
-    impl.old_partner = {};
-    impl.old_history = {};
-    impl.old_active = {};
+    // The old list's arrays are kept for the next rebuild's new list: the peak is the same (both
+    // lists live during a rebuild), and reused memory is not faulted in page by page again.
     assign_summing(team);
   };
   // The whole rebuild on the stepping thread.
@@ -881,32 +884,45 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     const MaterialId* material = p.material.data();
     const double* range_of_type = impl.range_by_type.data();
     std::uint8_t* active_flag = impl.pair_active.data();
-    for (std::size_t s = first; s < last; ++s) {
-      const std::size_t i = row[s], j = partner[s];
-      const std::size_t type = material[i] * n_materials + material[j];
-      const Vec3 offset = position[i] - position[j];
-      const double distance_sq = offset.squaredNorm();
-      const double reach = radius[i] + radius[j] + range_of_type[type];
-      if (distance_sq >= reach * reach) {
-        if (active_flag[s] != 0) {
-          std::fill_n(impl.pair_history.data() + s * stride, stride, 0.0);  // the contact ended: forget it
+    // Two passes over each block of slots: the range test, whose outcome a branch would guess
+    // wrong about half the time, only appends the slot to a list (branch-free); then the slots in
+    // range, in slot order, become contacts.
+    constexpr std::size_t slot_block = 512;
+    std::array<std::uint32_t, slot_block> in_range;
+    for (std::size_t block_begin = first; block_begin < last; block_begin += slot_block) {
+      const std::size_t block_end = std::min(last, block_begin + slot_block);
+      std::size_t count = 0;
+      for (std::size_t s = block_begin; s < block_end; ++s) {
+        const std::size_t i = row[s], j = partner[s];
+        const double reach = radius[i] + radius[j] + range_of_type[material[i] * n_materials + material[j]];
+        const bool within = (position[i] - position[j]).squaredNorm() < reach * reach;
+        in_range[count] = static_cast<std::uint32_t>(s);
+        count += static_cast<std::size_t>(within);
+        // The contact ended (rare, so a branch that is almost never taken): forget it.
+        if ((static_cast<unsigned>(!within) & static_cast<unsigned>(active_flag[s])) != 0U) {
+          std::fill_n(impl.pair_history.data() + s * stride, stride, 0.0);
           active_flag[s] = 0;
           std::fill_n(impl.pair_force.data() + 3 * s, 3, 0.0);
           std::fill_n(impl.pair_torque_i.data() + 3 * s, 3, 0.0);
           std::fill_n(impl.pair_torque_j.data() + 3 * s, 3, 0.0);
         }
-        continue;
       }
-      active_flag[s] = 1;
-      const double distance = std::sqrt(distance_sq);
-      const Vec3 normal = distance > 0.0 ? Vec3(offset * (1.0 / distance)) : Vec3::UnitZ();
-      const double overlap = radius[i] + radius[j] - distance;
-      const double arm_i = radius[i] - 0.5 * overlap, arm_j = radius[j] - 0.5 * overlap;
-      const Vec3 relative = p.velocity[i] - p.velocity[j] - (arm_i * p.angular_velocity[i] + arm_j * p.angular_velocity[j]).cross(normal);
-      batches[type].add(static_cast<std::uint32_t>(s), overlap, normal, relative, p.angular_velocity[i], p.angular_velocity[j],
-                        radius[i], radius[j], effective(radius[i], radius[j]), effective(p.mass[i], p.mass[j]), arm_i, arm_j,
-                        impl.pair_history.data() + s * stride, stride);
-      if (batches[type].count == capacity) flush(type);
+      for (std::size_t u = 0; u < count; ++u) {
+        const std::size_t s = in_range[u];
+        const std::size_t i = row[s], j = partner[s];
+        const std::size_t type = material[i] * n_materials + material[j];
+        active_flag[s] = 1;
+        const Vec3 offset = position[i] - position[j];
+        const double distance = std::sqrt(offset.squaredNorm());
+        const Vec3 normal = distance > 0.0 ? Vec3(offset * (1.0 / distance)) : Vec3::UnitZ();
+        const double overlap = radius[i] + radius[j] - distance;
+        const double arm_i = radius[i] - 0.5 * overlap, arm_j = radius[j] - 0.5 * overlap;
+        const Vec3 relative = p.velocity[i] - p.velocity[j] - (arm_i * p.angular_velocity[i] + arm_j * p.angular_velocity[j]).cross(normal);
+        batches[type].add(static_cast<std::uint32_t>(s), overlap, normal, relative, p.angular_velocity[i], p.angular_velocity[j],
+                          radius[i], radius[j], effective(radius[i], radius[j]), effective(p.mass[i], p.mass[j]), arm_i, arm_j,
+                          impl.pair_history.data() + s * stride, stride);
+        if (batches[type].count == capacity) flush(type);
+      }
     }
     for (std::size_t type = 0; type < batches.size(); ++type)
       if (batches[type].count > 0) flush(type);
