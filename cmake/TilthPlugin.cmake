@@ -23,6 +23,8 @@ function(tilth_add_plugin name)
     target_link_libraries(${target} PRIVATE Tilth::plugin_api)
   endif()
   target_compile_features(${target} PRIVATE cxx_std_20)
+  # GCC's note on passing SIMD vectors by value (tilth/plugin/lanes.hpp: inline helpers only).
+  target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>)
   if(COMMAND tilth_set_warnings)
     tilth_set_warnings(${target})
   endif()

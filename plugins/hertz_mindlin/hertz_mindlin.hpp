@@ -73,69 +73,103 @@ class HertzMindlin final : public abi::ContactModel {
   }
 
   void compute(const abi::ContactBatch& batch) const noexcept override {
-    // The options are chosen once per batch; each set is its own compiled loop.
-    const unsigned options = (rolling_.epsd() ? epsd_option : 0U) | (bridge_.enabled() ? bridge_option : 0U);
-    switch (options) {
-      case 0U: return run<0U>(batch);
+    // The options are chosen once per batch; each set is its own compiled loop. Without the
+    // epsd rolling spring and the bridge the contact has no branch on its data and runs on
+    // four contacts at a time (tilth/plugin/lanes.hpp).
+    switch (options()) {
+      case 0U: return run_in_lanes<0U>(batch);
+      case constant_option: return run_in_lanes<constant_option>(batch);
+      case cdt_option: return run_in_lanes<cdt_option>(batch);
       case epsd_option: return run<epsd_option>(batch);
       case bridge_option: return run<bridge_option>(batch);
+      case constant_option | bridge_option: return run<constant_option | bridge_option>(batch);
+      case cdt_option | bridge_option: return run<cdt_option | bridge_option>(batch);
       default: return run<epsd_option | bridge_option>(batch);
     }
   }
 
-  template <unsigned options>
-  void contact(const plugin::ContactState& c, plugin::ContactResult out, double* history) const noexcept {
+  // One contact (T = double) or four (T = Lanes, the options without epsd and bridge). A contact
+  // that does not touch gets no force and its springs are cleared.
+  // Always inlined, so that the batch loop's AVX2 form compiles it for AVX2.
+  template <unsigned options, class T>
+  [[gnu::always_inline]] void contact(const plugin::ContactStateOf<T>& c, plugin::ContactResultOf<T> out, T* history) const noexcept {
     constexpr bool epsd = (options & epsd_option) != 0U, wet = (options & bridge_option) != 0U;
-    for (int k = 0; k < 3; ++k) out.force[k] = out.torque_i[k] = out.torque_j[k] = 0.0;
-    const double* n = c.normal;
-    if (c.overlap <= 0.0) {
-      if constexpr (wet) {
+    constexpr bool cdt = (options & cdt_option) != 0U, constant = (options & constant_option) != 0U;
+    constexpr std::size_t contact_slots = epsd ? 6 : 3;  // delta_t, and the rolling spring
+    using plugin::select, plugin::splat;
+    const T* n = c.normal;
+    if constexpr (wet) {
+      if (c.overlap <= 0.0) {
         // Across a gap only the bridge acts; the contact's springs are forgotten.
+        for (int k = 0; k < 3; ++k) out.torque_i[k] = out.torque_j[k] = 0.0;
         for (std::size_t k = 0; k < bridge_slot_; ++k) history[k] = 0.0;
         const double pull = bridge_law_(c.overlap, c.radius_i, c.radius_j, c.effective_radius, history[bridge_slot_]);
         for (int k = 0; k < 3; ++k) out.force[k] = -pull * n[k];
-      } else {
-        for (std::size_t k = 0; k < history_slots_; ++k) history[k] = 0.0;
+        return;
       }
-      return;
     }
-    const double* v = c.relative_velocity;
-    const double v_n = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
-    const double root = std::sqrt(c.effective_radius * c.overlap);
-    const double f_elastic = 4.0 / 3.0 * youngs_ * root * c.overlap;
+    const auto touching = c.overlap > 0.0;
+    const T overlap = select(touching, c.overlap, splat<T>(0.0));
+    const T* v = c.relative_velocity;
+    const T v_n = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+    const T root = plugin::square_root(c.effective_radius * overlap);
+    const T f_elastic = 4.0 / 3.0 * youngs_ * root * overlap;
     // sqrt(S m*) for S_n = 2 E* root and S_t = 8 G* root share sqrt(root m*).
-    const double root_mass = std::sqrt(root * c.effective_mass);
+    const T root_mass = plugin::square_root(root * c.effective_mass);
     // beta <= 0, so damping_factor_ <= 0: the damping force opposes v_n.
-    double f_normal = f_elastic + damping_factor_ * sqrt_2_youngs_ * root_mass * v_n;
+    T f_normal = f_elastic + damping_factor_ * sqrt_2_youngs_ * root_mass * v_n;
     if constexpr (wet) f_normal -= bridge_law_(c.overlap, c.radius_i, c.radius_j, c.effective_radius, history[bridge_slot_]);
-    for (int k = 0; k < 3; ++k) out.force[k] = f_normal * n[k];
+    T force[3], torque_i[3] = {}, torque_j[3] = {};
+    for (int k = 0; k < 3; ++k) force[k] = f_normal * n[k];
 
-    const double v_t[3] = {v[0] - v_n * n[0], v[1] - v_n * n[1], v[2] - v_n * n[2]};
-    const double s_t = 8.0 * shear_ * root;
-    plugin::TangentialSpring::apply(n, v_t, c.time_step, s_t, damping_factor_ * sqrt_8_shear_ * root_mass,
-                            friction_ * f_elastic, history, out.force);
+    const T v_t[3] = {v[0] - v_n * n[0], v[1] - v_n * n[1], v[2] - v_n * n[2]};
+    const T s_t = 8.0 * shear_ * root;
+    plugin::TangentialSpring::apply(n, v_t, c.time_step, s_t, damping_factor_ * sqrt_8_shear_ * root_mass, friction_ * f_elastic,
+                                    history, force);
     if constexpr (epsd) {
       // S_n = 2 E* sqrt(R* delta): the contact radius is sqrt(R* delta).
       plugin::hertzian_epsd_rolling(rolling_, youngs_, root, f_elastic, rolling_inertia_(c.radius_i, c.radius_j, c.effective_mass), c,
-                                    history + rolling_slot_, out);
-    } else if (rolling_.cdt()) {
-      if (rolling_friction_ > 0.0)
-        plugin::cdt_rolling_torque(rolling_friction_, f_elastic, c.effective_radius, n, c.angular_velocity_i, c.angular_velocity_j,
-                                   out.torque_i, out.torque_j);
-    } else if (rolling_friction_ > 0.0) {
-      plugin::constant_rolling_torque(rolling_friction_, f_elastic, c.radius_i, c.angular_velocity_i, out.torque_i);
-      if (c.radius_j > 0.0) plugin::constant_rolling_torque(rolling_friction_, f_elastic, c.radius_j, c.angular_velocity_j, out.torque_j);
+                                    history + rolling_slot_, plugin::ContactResult{force, torque_i, torque_j});
+    } else if constexpr (cdt) {
+      plugin::cdt_rolling_torque(rolling_friction_, f_elastic, c.effective_radius, n, c.angular_velocity_i, c.angular_velocity_j,
+                                 torque_i, torque_j);
+    } else if constexpr (constant) {
+      plugin::constant_rolling_torque(rolling_friction_, f_elastic, c.radius_i, c.angular_velocity_i, torque_i);
+      T on_j[3];  // none on a wall
+      plugin::constant_rolling_torque(rolling_friction_, f_elastic, c.radius_j, c.angular_velocity_j, on_j);
+      for (int k = 0; k < 3; ++k) torque_j[k] = select(c.radius_j > 0.0, on_j[k], splat<T>(0.0));
     }
+    for (int k = 0; k < 3; ++k) {
+      out.force[k] = select(touching, force[k], splat<T>(0.0));
+      out.torque_i[k] = select(touching, torque_i[k], splat<T>(0.0));
+      out.torque_j[k] = select(touching, torque_j[k], splat<T>(0.0));
+    }
+    for (std::size_t k = 0; k < contact_slots; ++k) history[k] = select(touching, history[k], splat<T>(0.0));
   }
 
  private:
-  static constexpr unsigned epsd_option = 1U, bridge_option = 2U;
+  // Rolling resistance (at most one of constant, cdt, epsd; none when mu_r = 0 and not epsd) and
+  // the bridge.
+  static constexpr unsigned epsd_option = 1U, bridge_option = 2U, cdt_option = 4U, constant_option = 8U;
+
+  [[nodiscard]] unsigned options() const noexcept {
+    unsigned rolling = 0U;
+    if (rolling_.epsd())
+      rolling = epsd_option;
+    else if (rolling_friction_ > 0.0)
+      rolling = rolling_.cdt() ? cdt_option : constant_option;
+    return rolling | (bridge_.enabled() ? bridge_option : 0U);
+  }
 
   template <unsigned options>
   void run(const abi::ContactBatch& batch) const noexcept {
     plugin::for_each_contact(batch, [this](const plugin::ContactState& c, plugin::ContactResult out, double* history) {
       contact<options>(c, out, history);
     });
+  }
+  template <unsigned options>
+  void run_in_lanes(const abi::ContactBatch& batch) const noexcept {
+    plugin::for_each_contact_in_lanes<3>(batch, [this](const auto& c, auto out, auto* history) __attribute__((always_inline)) { contact<options>(c, out, history); });
   }
 
   double youngs_{};          // E* (Pa)

@@ -132,6 +132,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "tilth/plugin/hertzian.hpp"
@@ -339,95 +340,138 @@ class Jkr final : public abi::ContactModel {
   }
 
   void compute(const abi::ContactBatch& batch) const noexcept override {
-    // The options are chosen once per batch; each set is its own compiled loop.
-    const unsigned options = (rolling_.epsd() ? epsd_option : 0U) | (plasticity_ratio_ > 0.0 ? plastic_option : 0U) |
-                             (bridge_.enabled() ? bridge_option : 0U);
-    switch (options) {
-      case 0U: return run<0U>(batch);
-      case epsd_option: return run<epsd_option>(batch);
-      case plastic_option: return run<plastic_option>(batch);
-      case epsd_option | plastic_option: return run<epsd_option | plastic_option>(batch);
-      case bridge_option: return run<bridge_option>(batch);
-      case epsd_option | bridge_option: return run<epsd_option | bridge_option>(batch);
-      case plastic_option | bridge_option: return run<plastic_option | bridge_option>(batch);
-      default: return run<epsd_option | plastic_option | bridge_option>(batch);
+    // The options are chosen once per batch; each set is its own compiled loop. Without the
+    // epsd rolling spring, plasticity and the bridge the contact has no branch on its data
+    // beyond the contact radius's iteration (one contact at a time) and runs on four contacts at
+    // a time (tilth/plugin/lanes.hpp).
+    switch (const unsigned chosen = options(); chosen) {
+      case 0U: return run_in_lanes<0U>(batch);
+      case cdt_option: return run_in_lanes<cdt_option>(batch);
+      case constant_option: return run_in_lanes<constant_option>(batch);
+      default: return run_one_by_one(chosen, batch);
     }
   }
 
-  template <unsigned options>
-  void contact(const plugin::ContactState& c, plugin::ContactResult out, double* history) const noexcept {
+  // One contact (T = double) or four (T = Lanes, without epsd, plasticity and the bridge).
+  // Always inlined, so that the batch loop's AVX2 form compiles it for AVX2.
+  template <unsigned options, class T>
+  [[gnu::always_inline]] void contact(const plugin::ContactStateOf<T>& c, plugin::ContactResultOf<T> out, T* history) const noexcept {
     constexpr bool epsd = (options & epsd_option) != 0U, plastic = (options & plastic_option) != 0U,
                    wet = (options & bridge_option) != 0U;
-    for (int k = 0; k < 3; ++k) out.force[k] = out.torque_i[k] = out.torque_j[k] = 0.0;
-    const double overlap = c.overlap;
-    const double* n = c.normal;
+    constexpr bool cdt = (options & cdt_option) != 0U, constant = (options & constant_option) != 0U;
+    constexpr bool in_lanes = !std::is_same_v<T, double>;
+    using plugin::select, plugin::splat;
+    const T overlap = c.overlap;
+    const T* n = c.normal;
     // The bridge sees the undeformed surfaces (separation -delta_n) and its own state only.
     double pull = 0.0;
     if constexpr (wet) pull = bridge_law_(overlap, c.radius_i, c.radius_j, c.effective_radius, history[bridge_slot_]);
     // The overlap the JKR/Hertz law sees: delta_n, or with plasticity delta_n - delta_p.
-    double elastic_overlap = overlap;
+    T elastic_overlap = overlap;
     if constexpr (plastic) elastic_overlap = overlap - plastic_overlap(overlap, c.effective_radius, history[plastic_slot_]);
-    double a = 0.0, f_elastic = 0.0;
-    if (cohesive_) {
-      // delta_e > delta_c = -kappa R*^(1/3), compared cubed (cubing is monotonic). Also false for NaN.
-      if (!(elastic_overlap * elastic_overlap * elastic_overlap > -critical_gap_cubed_per_radius_ * c.effective_radius)) {
+    // delta_e > delta_c = -kappa R*^(1/3), compared cubed (cubing is monotonic; also false for
+    // NaN); without cohesion delta_e > 0.
+    const auto elastic = cohesive_ ? elastic_overlap * elastic_overlap * elastic_overlap > -critical_gap_cubed_per_radius_ * c.effective_radius
+                                   : elastic_overlap > 0.0;
+    if constexpr (!in_lanes) {
+      if (!elastic) {
+        for (int k = 0; k < 3; ++k) out.force[k] = out.torque_i[k] = out.torque_j[k] = 0.0;
         end_contact<options>(overlap, c.effective_radius, pull, n, history, out);
         return;
       }
-      const double s = jkr_detail::stable_root(c.effective_radius * elastic_overlap, adhesion_ * c.effective_radius, history[3], nullptr);
+    }
+    T a, f_elastic;
+    if (cohesive_) {
+      T s{};
+      if constexpr (in_lanes) {
+        for (std::size_t l = 0; l < plugin::lane_count; ++l)
+          if (elastic[l] != 0)
+            s[l] = jkr_detail::stable_root(c.effective_radius[l] * elastic_overlap[l], adhesion_ * c.effective_radius[l], history[3][l], nullptr);
+      } else {
+        s = jkr_detail::stable_root(c.effective_radius * elastic_overlap, adhesion_ * c.effective_radius, history[3], nullptr);
+      }
       history[3] = s;
       a = s * s;
       f_elastic = two_thirds_youngs_ * a * (2.0 * elastic_overlap - adhesion_ * s);
     } else {
       // Hertz, in Hertz–Mindlin's own expressions.
-      if (elastic_overlap <= 0.0) {
-        end_contact<options>(overlap, c.effective_radius, pull, n, history, out);
-        return;
-      }
-      a = std::sqrt(c.effective_radius * elastic_overlap);
-      f_elastic = 4.0 / 3.0 * youngs_ * a * elastic_overlap;
-      history[3] = std::sqrt(a);  // as with cohesion, though nothing here iterates from it
+      const T pressed = select(elastic, elastic_overlap, splat<T>(0.0));
+      a = plugin::square_root(c.effective_radius * pressed);
+      f_elastic = 4.0 / 3.0 * youngs_ * a * pressed;
+      history[3] = plugin::square_root(a);  // as with cohesion, though nothing here iterates from it
     }
 
-    const double* v = c.relative_velocity;
-    const double v_n = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+    const T* v = c.relative_velocity;
+    const T v_n = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
     // sqrt(S m*) for S_n = 2 E* a and S_t = 8 G* a share sqrt(a m*) (Hertz–Mindlin's expressions).
-    const double radius_mass = std::sqrt(a * c.effective_mass);
+    const T radius_mass = plugin::square_root(a * c.effective_mass);
     // beta <= 0, so damping_factor_ <= 0: the damping force opposes v_n.
-    double f_normal = f_elastic + damping_factor_ * sqrt_2_youngs_ * radius_mass * v_n;
+    T f_normal = f_elastic + damping_factor_ * sqrt_2_youngs_ * radius_mass * v_n;
     if constexpr (wet) f_normal -= pull;
-    for (int k = 0; k < 3; ++k) out.force[k] = f_normal * n[k];
+    T force[3], torque_i[3] = {}, torque_j[3] = {};
+    for (int k = 0; k < 3; ++k) force[k] = f_normal * n[k];
 
     // Coulomb load: F_JKR, or |F_JKR + 2 F_pullout| when the contact is cohesive.
-    const double load = f_elastic < 0.0 ? f_elastic + double_pull_off_per_radius_ * c.effective_radius : f_elastic;
-    const double v_t[3] = {v[0] - v_n * n[0], v[1] - v_n * n[1], v[2] - v_n * n[2]};
-    const double s_t = 8.0 * shear_ * a;
+    const T load = select(f_elastic < 0.0, f_elastic + double_pull_off_per_radius_ * c.effective_radius, f_elastic);
+    const T v_t[3] = {v[0] - v_n * n[0], v[1] - v_n * n[1], v[2] - v_n * n[2]};
+    const T s_t = 8.0 * shear_ * a;
     plugin::TangentialSpring::apply(n, v_t, c.time_step, s_t, damping_factor_ * sqrt_8_shear_ * radius_mass,
-                                    friction_ * std::abs(load), history, out.force);
+                                    friction_ * plugin::magnitude(load), history, force);
     if constexpr (epsd) {
       // S_n = 2 E* a with the JKR contact radius a; the limit uses |F_JKR|.
       plugin::hertzian_epsd_rolling(rolling_, youngs_, a, f_elastic, rolling_inertia_(c.radius_i, c.radius_j, c.effective_mass), c,
-                                    history + rolling_slot_, out);
-    } else if (rolling_.cdt()) {
-      if (rolling_friction_ > 0.0)
-        plugin::cdt_rolling_torque(rolling_friction_, std::abs(f_elastic), c.effective_radius, n, c.angular_velocity_i,
-                                   c.angular_velocity_j, out.torque_i, out.torque_j);
-    } else if (rolling_friction_ > 0.0) {
-      const double magnitude = std::abs(f_elastic);
-      plugin::constant_rolling_torque(rolling_friction_, magnitude, c.radius_i, c.angular_velocity_i, out.torque_i);
-      if (c.radius_j > 0.0)
-        plugin::constant_rolling_torque(rolling_friction_, magnitude, c.radius_j, c.angular_velocity_j, out.torque_j);
+                                    history + rolling_slot_, plugin::ContactResult{force, torque_i, torque_j});
+    } else if constexpr (cdt) {
+      plugin::cdt_rolling_torque(rolling_friction_, plugin::magnitude(f_elastic), c.effective_radius, n, c.angular_velocity_i,
+                                 c.angular_velocity_j, torque_i, torque_j);
+    } else if constexpr (constant) {
+      const T magnitude = plugin::magnitude(f_elastic);
+      plugin::constant_rolling_torque(rolling_friction_, magnitude, c.radius_i, c.angular_velocity_i, torque_i);
+      T on_j[3];  // none on a wall
+      plugin::constant_rolling_torque(rolling_friction_, magnitude, c.radius_j, c.angular_velocity_j, on_j);
+      for (int k = 0; k < 3; ++k) torque_j[k] = select(c.radius_j > 0.0, on_j[k], splat<T>(0.0));
     }
+    // The lanes whose elastic contact ended get what end_contact gives them (no bridge, no
+    // plasticity here): no force, and the contact's slots cleared.
+    for (int k = 0; k < 3; ++k) {
+      out.force[k] = select(elastic, force[k], splat<T>(0.0));
+      out.torque_i[k] = select(elastic, torque_i[k], splat<T>(0.0));
+      out.torque_j[k] = select(elastic, torque_j[k], splat<T>(0.0));
+    }
+    if constexpr (in_lanes)
+      for (std::size_t k = 0; k < lane_contact_slots; ++k) history[k] = select(elastic, history[k], splat<T>(0.0));
   }
 
  private:
-  static constexpr unsigned epsd_option = 1U, plastic_option = 2U, bridge_option = 4U;
+  // Rolling resistance (at most one of constant, cdt, epsd; none when mu_r = 0 and not epsd),
+  // plasticity and the bridge.
+  static constexpr unsigned epsd_option = 1U, plastic_option = 2U, bridge_option = 4U, cdt_option = 8U, constant_option = 16U;
+  static constexpr unsigned option_sets = 32U;
+  static constexpr std::size_t lane_contact_slots = 4;  // delta_t and sqrt(a): history_slots_ without options
 
+  [[nodiscard]] unsigned options() const noexcept {
+    unsigned rolling = 0U;
+    if (rolling_.epsd())
+      rolling = epsd_option;
+    else if (rolling_friction_ > 0.0)
+      rolling = rolling_.cdt() ? cdt_option : constant_option;
+    return rolling | (plasticity_ratio_ > 0.0 ? plastic_option : 0U) | (bridge_.enabled() ? bridge_option : 0U);
+  }
+
+  // The loop compiled for the given options, found by going through the option sets in turn.
+  template <unsigned options = 0U>
+  void run_one_by_one(unsigned chosen, const abi::ContactBatch& batch) const noexcept {
+    if constexpr (options < option_sets) {
+      if (chosen != options) return run_one_by_one<options + 1>(chosen, batch);
+      plugin::for_each_contact(batch, [this](const plugin::ContactState& c, plugin::ContactResult out, double* history) {
+        contact<options>(c, out, history);
+      });
+    }
+  }
   template <unsigned options>
-  void run(const abi::ContactBatch& batch) const noexcept {
-    plugin::for_each_contact(batch, [this](const plugin::ContactState& c, plugin::ContactResult out, double* history) {
-      contact<options>(c, out, history);
-    });
+  void run_in_lanes(const abi::ContactBatch& batch) const noexcept {
+    plugin::for_each_contact_in_lanes<lane_contact_slots>(batch,
+                                                          [this](const auto& c, auto out, auto* history) __attribute__((always_inline)) { contact<options>(c, out, history); });
   }
 
   // delta_p (m) = lambda (delta_max - delta_0)+, with delta_0 = kappa_0 R*^(1/3) (0 without

@@ -11,9 +11,33 @@
 #include <numbers>
 #include <string>
 
+#include "tilth/plugin/lanes.hpp"
 #include "tilth/plugin/plugin.hpp"
 
 namespace tilth::plugin {
+
+// The functions of this header are templates on their number type T: double for one contact,
+// Lanes for four (lanes.hpp); always inlined, as lanes.hpp explains. They have no branch on a contact's data: both outcomes are
+// computed and `select` takes one, computed as a branch would compute it, so the results are
+// the same bit for bit either way; the outcome not taken may be inf or NaN (a division by a
+// zero length) and is never selected.
+
+// Rotates a vector stored in a contact's history into the current tangent plane (normal to the
+// unit `n`), keeping its length: the tangential spring's delta_t, the rolling spring's torque.
+// The length is kept by the factor sqrt(old/new), which is 1 + (old - new) / (2 new) to 1e-13
+// for the tiny turns of one step and saves the square root there.
+template <class T>
+[[gnu::always_inline]] inline void rotate_into_tangent_plane(const T n[3], T* v) noexcept {
+  const T old_length_sq = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  const T along_n = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+  for (int k = 0; k < 3; ++k) v[k] -= along_n * n[k];
+  const T new_length_sq = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  const T change = (old_length_sq - new_length_sq) / new_length_sq;
+  const T near = 1.0 + 0.5 * change, far = square_root(old_length_sq / new_length_sq);
+  const T turned = select(magnitude(change) < 1e-6, near, far);
+  const T rescale = select((new_length_sq > 0.0) & (new_length_sq != old_length_sq), turned, splat<T>(1.0));
+  for (int k = 0; k < 3; ++k) v[k] *= rescale;
+}
 
 // Tangential spring-dashpot with a Coulomb limit, shared by Hertz–Mindlin and JKR.
 // Updates delta_t (history) and adds the tangential force to `force`.
@@ -22,44 +46,34 @@ struct TangentialSpring {
   // because beta <= 0), `limit` mu |F| (N).
   // The vectors are copied in and written back once: through the pointers (which may alias, as
   // far as the compiler knows) every update would be a store and a reload.
-  static inline void apply(const double n[3], const double v_t[3], double dt, double stiffness, double damping_coefficient,
-                           double limit, double* delta_t, double* force) noexcept {
-    const double nx = n[0], ny = n[1], nz = n[2];
-    const double vx = v_t[0], vy = v_t[1], vz = v_t[2];
-    double dx = delta_t[0], dy = delta_t[1], dz = delta_t[2];
-    // Rotate the stored displacement into the current tangent plane, keeping its length.
-    const double old_length_sq = dx * dx + dy * dy + dz * dz;
-    const double along_n = dx * nx + dy * ny + dz * nz;
-    dx -= along_n * nx, dy -= along_n * ny, dz -= along_n * nz;
-    const double new_length_sq = dx * dx + dy * dy + dz * dz;
-    // Keep the length: the factor sqrt(old/new) is 1 + (old - new) / (2 new) to 1e-13 for the
-    // tiny turns of one step, which saves the square root in the common case.
-    if (new_length_sq > 0.0 && new_length_sq != old_length_sq) {
-      const double change = (old_length_sq - new_length_sq) / new_length_sq;
-      const double rescale = std::abs(change) < 1e-6 ? 1.0 + 0.5 * change : std::sqrt(old_length_sq / new_length_sq);
-      dx *= rescale, dy *= rescale, dz *= rescale;
+  template <class T>
+  [[gnu::always_inline]] static inline void apply(const T n[3], const T v_t[3], double dt, T stiffness, T damping_coefficient, T limit, T* delta_t,
+                           T* force) noexcept {
+    T d[3] = {delta_t[0], delta_t[1], delta_t[2]};
+    rotate_into_tangent_plane(n, d);
+    T f[3];
+    for (int k = 0; k < 3; ++k) {
+      d[k] += v_t[k] * dt;
+      f[k] = -stiffness * d[k] + damping_coefficient * v_t[k];
     }
-    dx += vx * dt, dy += vy * dt, dz += vz * dt;
-    double fx = -stiffness * dx + damping_coefficient * vx;
-    double fy = -stiffness * dy + damping_coefficient * vy;
-    double fz = -stiffness * dz + damping_coefficient * vz;
-    const double f_t_norm_sq = fx * fx + fy * fy + fz * fz;
-    if (f_t_norm_sq > limit * limit) {  // sliding: the only case that needs the norm itself
-      const double scale = limit / std::sqrt(f_t_norm_sq);
-      const double compliance = stiffness > 0.0 ? 1.0 / stiffness : 0.0;
-      fx *= scale, fy *= scale, fz *= scale;
-      dx = -fx * compliance, dy = -fy * compliance, dz = -fz * compliance;
+    const T f_t_norm_sq = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
+    // Sliding: the force is scaled to the limit and the spring truncated to match it.
+    const auto sliding = f_t_norm_sq > limit * limit;
+    const T scale = select(sliding, limit / square_root(f_t_norm_sq), splat<T>(1.0));
+    const T compliance = select(stiffness > 0.0, 1.0 / stiffness, splat<T>(0.0));
+    for (int k = 0; k < 3; ++k) {
+      f[k] *= scale;
+      delta_t[k] = select(sliding, -f[k] * compliance, d[k]);
+      force[k] += f[k];
     }
-    delta_t[0] = dx, delta_t[1] = dy, delta_t[2] = dz;
-    force[0] += fx, force[1] += fy, force[2] += fz;
   }
 };
 
 // Constant directional rolling torque -mu_r |F_n| R omega_hat on one body.
-inline void constant_rolling_torque(double rolling_friction, double normal_force_magnitude, double radius,
-                                    const double omega[3], double* torque) noexcept {
-  const double omega_norm = std::sqrt(omega[0] * omega[0] + omega[1] * omega[1] + omega[2] * omega[2]);
-  const double scale = omega_norm > 0.0 ? -rolling_friction * normal_force_magnitude * radius / omega_norm : 0.0;
+template <class T>
+[[gnu::always_inline]] inline void constant_rolling_torque(double rolling_friction, T normal_force_magnitude, T radius, const T omega[3], T* torque) noexcept {
+  const T omega_norm = square_root(omega[0] * omega[0] + omega[1] * omega[1] + omega[2] * omega[2]);
+  const T scale = select(omega_norm > 0.0, -rolling_friction * normal_force_magnitude * radius / omega_norm, splat<T>(0.0));
   for (int k = 0; k < 3; ++k) torque[k] = scale * omega[k];
 }
 
@@ -67,34 +81,19 @@ inline void constant_rolling_torque(double rolling_friction, double normal_force
 // relative angular velocity w_i - w_j, with R* (a wall: R_i) and the twisting part about n
 // removed; -tau on i, +tau on j. For equal spheres half of the EDEM torque above, and zero
 // when the two bodies turn together.
-inline void cdt_rolling_torque(double rolling_friction, double normal_force_magnitude, double effective_radius,
-                               const double n[3], const double omega_i[3], const double omega_j[3], double* torque_i,
-                               double* torque_j) noexcept {
-  double w[3];
+template <class T>
+[[gnu::always_inline]] inline void cdt_rolling_torque(double rolling_friction, T normal_force_magnitude, T effective_radius, const T n[3], const T omega_i[3],
+                               const T omega_j[3], T* torque_i, T* torque_j) noexcept {
+  T w[3];
   for (int k = 0; k < 3; ++k) w[k] = omega_i[k] - omega_j[k];
-  const double norm = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-  if (!(norm > 0.0)) return;
-  const double scale = rolling_friction * normal_force_magnitude * effective_radius / norm;
-  const double along_n = scale * (w[0] * n[0] + w[1] * n[1] + w[2] * n[2]);
+  const T norm = square_root(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+  const auto turning = norm > 0.0;
+  const T scale = rolling_friction * normal_force_magnitude * effective_radius / norm;
+  const T along_n = scale * (w[0] * n[0] + w[1] * n[1] + w[2] * n[2]);
   for (int k = 0; k < 3; ++k) {
-    const double t = scale * w[k] - along_n * n[k];
-    torque_i[k] = -t;
-    torque_j[k] = t;
-  }
-}
-
-// Rotates a vector stored in a contact's history into the current tangent plane (normal to the
-// unit `n`), keeping its length: the same rotation TangentialSpring applies to delta_t, for
-// other per-contact springs (the rolling spring torque).
-inline void rotate_into_tangent_plane(const double n[3], double* v) noexcept {
-  const double old_length_sq = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-  const double along_n = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
-  for (int k = 0; k < 3; ++k) v[k] -= along_n * n[k];
-  const double new_length_sq = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-  if (new_length_sq > 0.0 && new_length_sq != old_length_sq) {
-    const double change = (old_length_sq - new_length_sq) / new_length_sq;
-    const double rescale = std::abs(change) < 1e-6 ? 1.0 + 0.5 * change : std::sqrt(old_length_sq / new_length_sq);
-    for (int k = 0; k < 3; ++k) v[k] *= rescale;
+    const T t = scale * w[k] - along_n * n[k];
+    torque_i[k] = select(turning, -t, splat<T>(0.0));
+    torque_j[k] = select(turning, t, splat<T>(0.0));
   }
 }
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "tilth/plugin/descriptor.hpp"
+#include "tilth/plugin/lanes.hpp"
 
 // Declares the plugin's descriptor. Use once per shared object, at namespace scope:
 //   TILTH_PLUGIN("my-plugin", "1.0.0", register_my_plugin)
@@ -150,21 +151,42 @@ class ContactModelFactoryFor final : public abi::ContactModelFactory {
   const char* description_;
 };
 
-// One contact as the per-contact function sees it.
-struct ContactState {
-  double overlap;
-  const double* normal;
-  const double* relative_velocity;
-  const double* angular_velocity_i;
-  const double* angular_velocity_j;
-  double radius_i, radius_j, effective_radius, effective_mass;
+// One contact as the per-contact function sees it (T = Lanes: four contacts, lanes.hpp).
+template <class T>
+struct ContactStateOf {
+  T overlap;
+  const T* normal;
+  const T* relative_velocity;
+  const T* angular_velocity_i;
+  const T* angular_velocity_j;
+  T radius_i, radius_j, effective_radius, effective_mass;
   double time_step;
 };
-struct ContactResult {
-  double* force;
-  double* torque_i;
-  double* torque_j;
+template <class T>
+struct ContactResultOf {
+  T* force;
+  T* torque_i;
+  T* torque_j;
 };
+using ContactState = ContactStateOf<double>;
+using ContactResult = ContactResultOf<double>;
+
+// Contact c of the batch, on its own.
+template <class Contact>
+inline void contact_at(const abi::ContactBatch& batch, std::size_t c, Contact& contact) noexcept {
+  const ContactState state{batch.overlap[c],
+                           batch.normal + 3 * c,
+                           batch.relative_velocity + 3 * c,
+                           batch.angular_velocity_i + 3 * c,
+                           batch.angular_velocity_j + 3 * c,
+                           batch.radius_i[c],
+                           batch.radius_j[c],
+                           batch.effective_radius[c],
+                           batch.effective_mass[c],
+                           batch.time_step};
+  contact(state, ContactResult{batch.force + 3 * c, batch.torque_i + 3 * c, batch.torque_j + 3 * c},
+          batch.history + batch.history_stride * c);
+}
 
 // The loop over a batch: `contact(state, result, history)` once per contact. Compiled inside
 // the plugin, so `contact` inlines; a model whose per-contact function is a template on its
@@ -172,20 +194,104 @@ struct ContactResult {
 template <class Contact>
 inline void for_each_contact(const abi::ContactBatch& batch, Contact&& contact) noexcept {
   for (std::size_t c = 0; c < batch.count; ++c) {
-    const ContactState state{batch.overlap[c],
-                             batch.normal + 3 * c,
-                             batch.relative_velocity + 3 * c,
-                             batch.angular_velocity_i + 3 * c,
-                             batch.angular_velocity_j + 3 * c,
-                             batch.radius_i[c],
-                             batch.radius_j[c],
-                             batch.effective_radius[c],
-                             batch.effective_mass[c],
-                             batch.time_step};
-    contact(state, ContactResult{batch.force + 3 * c, batch.torque_i + 3 * c, batch.torque_j + 3 * c},
-            batch.history + batch.history_stride * c);
+    contact_at(batch, c, contact);
   }
 }
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"  // see lanes.hpp
+#endif
+
+namespace detail {
+
+// array[step * (first + l) + offset] in lane l.
+[[nodiscard, gnu::always_inline]] inline Lanes gather_lanes(const double* array, std::size_t step, std::size_t first,
+                                                            std::size_t offset) noexcept {
+  static_assert(lane_count == 4);
+  const double* at = array + step * first + offset;
+  return Lanes{at[0], at[step], at[2 * step], at[3 * step]};
+}
+
+// The loop of for_each_contact_in_lanes below. Always inlined, so that its caller compiled for
+// AVX2 compiles it, and the contact function it inlines, for AVX2.
+template <std::size_t history_slots, class Contact>
+[[gnu::always_inline]] inline void contacts_in_lanes(const abi::ContactBatch& batch, Contact& contact) noexcept {
+  const std::size_t stride = batch.history_stride;
+  std::size_t first = 0;
+  for (; first + lane_count <= batch.count; first += lane_count) {
+    // Gathered into lanes: contact first + l in lane l.
+    ContactStateOf<Lanes> state{};
+    state.overlap = gather_lanes(batch.overlap, 1, first, 0);
+    state.radius_i = gather_lanes(batch.radius_i, 1, first, 0);
+    state.radius_j = gather_lanes(batch.radius_j, 1, first, 0);
+    state.effective_radius = gather_lanes(batch.effective_radius, 1, first, 0);
+    state.effective_mass = gather_lanes(batch.effective_mass, 1, first, 0);
+    Lanes normal[3], relative_velocity[3], angular_velocity_i[3], angular_velocity_j[3], history[history_slots];
+    for (std::size_t k = 0; k < 3; ++k) {
+      normal[k] = gather_lanes(batch.normal, 3, first, k);
+      relative_velocity[k] = gather_lanes(batch.relative_velocity, 3, first, k);
+      angular_velocity_i[k] = gather_lanes(batch.angular_velocity_i, 3, first, k);
+      angular_velocity_j[k] = gather_lanes(batch.angular_velocity_j, 3, first, k);
+    }
+    for (std::size_t k = 0; k < history_slots; ++k) history[k] = gather_lanes(batch.history, stride, first, k);
+    state.normal = normal;
+    state.relative_velocity = relative_velocity;
+    state.angular_velocity_i = angular_velocity_i;
+    state.angular_velocity_j = angular_velocity_j;
+    state.time_step = batch.time_step;
+    Lanes force[3], torque_i[3], torque_j[3];
+    contact(state, ContactResultOf<Lanes>{force, torque_i, torque_j}, history);
+    for (std::size_t l = 0; l < lane_count; ++l) {
+      const std::size_t c = first + l;
+      for (std::size_t k = 0; k < 3; ++k) {
+        batch.force[3 * c + k] = force[k][l];
+        batch.torque_i[3 * c + k] = torque_i[k][l];
+        batch.torque_j[3 * c + k] = torque_j[k][l];
+      }
+      for (std::size_t k = 0; k < history_slots; ++k) batch.history[stride * c + k] = history[k][l];
+    }
+  }
+  for (std::size_t c = first; c < batch.count; ++c) {
+    contact_at(batch, c, contact);
+  }
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// The same loop in AVX2 instructions: one instruction for the four lanes of an operation.
+template <std::size_t history_slots, class Contact>
+[[gnu::target("avx2")]] void contacts_in_lanes_avx2(const abi::ContactBatch& batch, Contact& contact) noexcept {
+  contacts_in_lanes<history_slots>(batch, contact);
+}
+
+[[nodiscard]] inline bool processor_runs_avx2() noexcept {
+  static const bool avx2 = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return avx2;
+}
+#endif
+
+}  // namespace detail
+
+// The loop for a per-contact function that is also a template on its number type and has no
+// branch on a contact's data (lanes.hpp): `contact(state, result, history)` on four contacts at
+// a time (T = Lanes), the batch's last ones one at a time (T = double), with the same results bit
+// for bit; in AVX2 instructions where the processor has them, else in SSE2's (the same results:
+// the same IEEE operations). `history_slots`: how many of each contact's history doubles it
+// reads and writes.
+template <std::size_t history_slots, class Contact>
+inline void for_each_contact_in_lanes(const abi::ContactBatch& batch, Contact&& contact) noexcept {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (detail::processor_runs_avx2()) return detail::contacts_in_lanes_avx2<history_slots>(batch, contact);
+#endif
+  detail::contacts_in_lanes<history_slots>(batch, contact);
+}
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 // Batch adapter: derive `class M : public PairwiseContactModel<M>` and give M
 //   void contact(const ContactState&, ContactResult, double* history) const noexcept;
