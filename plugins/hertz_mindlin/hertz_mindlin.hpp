@@ -134,32 +134,18 @@ class HertzMindlin final : public abi::ContactModel {
       plugin::cdt_rolling_torque(rolling_friction_, f_elastic, c.effective_radius, n, c.angular_velocity_i, c.angular_velocity_j,
                                  torque_i, torque_j);
     } else if constexpr (constant) {
-      plugin::constant_rolling_torque(rolling_friction_, f_elastic, c.radius_i, c.angular_velocity_i, torque_i);
-      T on_j[3];  // none on a wall
-      plugin::constant_rolling_torque(rolling_friction_, f_elastic, c.radius_j, c.angular_velocity_j, on_j);
-      for (int k = 0; k < 3; ++k) torque_j[k] = select(c.radius_j > 0.0, on_j[k], splat<T>(0.0));
+      plugin::constant_rolling_torques(rolling_friction_, f_elastic, c, torque_i, torque_j);
     }
-    for (int k = 0; k < 3; ++k) {
-      out.force[k] = select(touching, force[k], splat<T>(0.0));
-      out.torque_i[k] = select(touching, torque_i[k], splat<T>(0.0));
-      out.torque_j[k] = select(touching, torque_j[k], splat<T>(0.0));
-    }
+    plugin::put_contact_result(touching, force, torque_i, torque_j, out);
     for (std::size_t k = 0; k < contact_slots; ++k) history[k] = select(touching, history[k], splat<T>(0.0));
   }
 
  private:
-  // Rolling resistance (at most one of constant, cdt, epsd; none when mu_r = 0 and not epsd) and
-  // the bridge.
-  static constexpr unsigned epsd_option = 1U, bridge_option = 2U, cdt_option = 4U, constant_option = 8U;
+  // Rolling resistance (hertzian.hpp) and the bridge.
+  static constexpr unsigned epsd_option = plugin::epsd_rolling_option, cdt_option = plugin::cdt_rolling_option,
+                            constant_option = plugin::constant_rolling_option, bridge_option = plugin::rolling_option_bits;
 
-  [[nodiscard]] unsigned options() const noexcept {
-    unsigned rolling = 0U;
-    if (rolling_.epsd())
-      rolling = epsd_option;
-    else if (rolling_friction_ > 0.0)
-      rolling = rolling_.cdt() ? cdt_option : constant_option;
-    return rolling | (bridge_.enabled() ? bridge_option : 0U);
-  }
+  [[nodiscard]] unsigned options() const noexcept { return plugin::rolling_option(rolling_) | (bridge_.enabled() ? bridge_option : 0U); }
 
   template <unsigned options>
   void run(const abi::ContactBatch& batch) const noexcept {

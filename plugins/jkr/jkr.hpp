@@ -425,37 +425,25 @@ class Jkr final : public abi::ContactModel {
       plugin::cdt_rolling_torque(rolling_friction_, plugin::magnitude(f_elastic), c.effective_radius, n, c.angular_velocity_i,
                                  c.angular_velocity_j, torque_i, torque_j);
     } else if constexpr (constant) {
-      const T magnitude = plugin::magnitude(f_elastic);
-      plugin::constant_rolling_torque(rolling_friction_, magnitude, c.radius_i, c.angular_velocity_i, torque_i);
-      T on_j[3];  // none on a wall
-      plugin::constant_rolling_torque(rolling_friction_, magnitude, c.radius_j, c.angular_velocity_j, on_j);
-      for (int k = 0; k < 3; ++k) torque_j[k] = select(c.radius_j > 0.0, on_j[k], splat<T>(0.0));
+      plugin::constant_rolling_torques(rolling_friction_, plugin::magnitude(f_elastic), c, torque_i, torque_j);
     }
     // The lanes whose elastic contact ended get what end_contact gives them (no bridge, no
     // plasticity here): no force, and the contact's slots cleared.
-    for (int k = 0; k < 3; ++k) {
-      out.force[k] = select(elastic, force[k], splat<T>(0.0));
-      out.torque_i[k] = select(elastic, torque_i[k], splat<T>(0.0));
-      out.torque_j[k] = select(elastic, torque_j[k], splat<T>(0.0));
-    }
+    plugin::put_contact_result(elastic, force, torque_i, torque_j, out);
     if constexpr (in_lanes)
       for (std::size_t k = 0; k < lane_contact_slots; ++k) history[k] = select(elastic, history[k], splat<T>(0.0));
   }
 
  private:
-  // Rolling resistance (at most one of constant, cdt, epsd; none when mu_r = 0 and not epsd),
-  // plasticity and the bridge.
-  static constexpr unsigned epsd_option = 1U, plastic_option = 2U, bridge_option = 4U, cdt_option = 8U, constant_option = 16U;
-  static constexpr unsigned option_sets = 32U;
+  // Rolling resistance (hertzian.hpp), plasticity and the bridge.
+  static constexpr unsigned epsd_option = plugin::epsd_rolling_option, cdt_option = plugin::cdt_rolling_option,
+                            constant_option = plugin::constant_rolling_option, plastic_option = plugin::rolling_option_bits,
+                            bridge_option = 2U * plugin::rolling_option_bits;
+  static constexpr unsigned option_sets = 4U * plugin::rolling_option_bits;
   static constexpr std::size_t lane_contact_slots = 4;  // delta_t and sqrt(a): history_slots_ without options
 
   [[nodiscard]] unsigned options() const noexcept {
-    unsigned rolling = 0U;
-    if (rolling_.epsd())
-      rolling = epsd_option;
-    else if (rolling_friction_ > 0.0)
-      rolling = rolling_.cdt() ? cdt_option : constant_option;
-    return rolling | (plasticity_ratio_ > 0.0 ? plastic_option : 0U) | (bridge_.enabled() ? bridge_option : 0U);
+    return plugin::rolling_option(rolling_) | (plasticity_ratio_ > 0.0 ? plastic_option : 0U) | (bridge_.enabled() ? bridge_option : 0U);
   }
 
   // The loop compiled for the given options, found by going through the option sets in turn.

@@ -77,6 +77,27 @@ template <class T>
   for (int k = 0; k < 3; ++k) torque[k] = scale * omega[k];
 }
 
+// The constant rolling torques of a contact: on i, and on j unless j is a wall (R_j = 0).
+template <class T>
+[[gnu::always_inline]] inline void constant_rolling_torques(double rolling_friction, T normal_force_magnitude, const ContactStateOf<T>& c,
+                                                            T* torque_i, T* torque_j) noexcept {
+  constant_rolling_torque(rolling_friction, normal_force_magnitude, c.radius_i, c.angular_velocity_i, torque_i);
+  T on_j[3];
+  constant_rolling_torque(rolling_friction, normal_force_magnitude, c.radius_j, c.angular_velocity_j, on_j);
+  for (int k = 0; k < 3; ++k) torque_j[k] = select(c.radius_j > 0.0, on_j[k], splat<T>(0.0));
+}
+
+// A contact's force and torques into `out` where `acting` holds, zero elsewhere.
+template <class T, class Mask>
+[[gnu::always_inline]] inline void put_contact_result(Mask acting, const T force[3], const T torque_i[3], const T torque_j[3],
+                                                      ContactResultOf<T> out) noexcept {
+  for (int k = 0; k < 3; ++k) {
+    out.force[k] = select(acting, force[k], splat<T>(0.0));
+    out.torque_i[k] = select(acting, torque_i[k], splat<T>(0.0));
+    out.torque_j[k] = select(acting, torque_j[k], splat<T>(0.0));
+  }
+}
+
 // LIGGGHTS' constant directional torque (`rolling_friction cdt`, rolling_model_cdt.h): from the
 // relative angular velocity w_i - w_j, with R* (a wall: R_i) and the twisting part about n
 // removed; -tau on i, +tau on j. For equal spheres half of the EDEM torque above, and zero
@@ -134,6 +155,15 @@ struct RollingParameters {
   [[nodiscard]] bool epsd() const noexcept { return model == RollingModel::epsd; }
   [[nodiscard]] bool cdt() const noexcept { return model == RollingModel::cdt; }
 };
+
+// The rolling resistance's bit in a model's set of compiled options (the model numbers its own
+// options from rolling_option_bits up): at most one of them; none when mu_r = 0 and not epsd.
+inline constexpr unsigned epsd_rolling_option = 1U, cdt_rolling_option = 2U, constant_rolling_option = 4U, rolling_option_bits = 8U;
+[[nodiscard]] inline unsigned rolling_option(const RollingParameters& rolling) noexcept {
+  if (rolling.epsd()) return epsd_rolling_option;
+  if (!(rolling.friction > 0.0)) return 0U;
+  return rolling.cdt() ? cdt_rolling_option : constant_rolling_option;
+}
 
 // The names read_rolling_parameters accepts, for ParameterReader::finish's message.
 inline constexpr const char* rolling_parameter_names = "rolling_friction, rolling_model, rolling_stiffness_factor, rolling_damping_ratio";
