@@ -52,6 +52,22 @@ inline void copy_history(const double* from, std::size_t stride, double* to) {
   for (std::size_t k = 0; k < stride; ++k) to[k] = from[k];
 }
 
+// A stable counting sort of the indices 0..count-1 by key_of(index) < key_count: `order` lists
+// them grouped by key, ascending, in index order within a key, and start[key] is where the
+// key's group begins (key_count + 1 entries, the last one count).
+template <class KeyOf>
+void group_by_key(std::size_t count, std::size_t key_count, KeyOf&& key_of, std::vector<std::uint32_t>& start,
+                  std::vector<std::uint32_t>& order) {
+  start.assign(key_count + 1, 0);
+  for (std::size_t c = 0; c < count; ++c) ++start[key_of(c) + 1];
+  for (std::size_t key = 0; key < key_count; ++key) start[key + 1] += start[key];
+  order.resize(count);
+  // Filled through start[key], which ends at the next group's start: shifted back after.
+  for (std::size_t c = 0; c < count; ++c) order[start[key_of(c)]++] = static_cast<std::uint32_t>(c);
+  for (std::size_t key = key_count; key > 0; --key) start[key] = start[key - 1];
+  start[0] = 0;
+}
+
 // Contacts a pair batch holds before it is computed: its buffers (about 30 doubles a contact)
 // then stay in the core's cache.
 constexpr std::size_t pair_batch_capacity = 256;
@@ -343,8 +359,7 @@ struct Simulation::Impl {
   std::vector<std::size_t> active_by_thread;
   std::size_t active_pairs = 0;
   std::vector<std::uint32_t> wall_order;       // this step's wall contacts by pair type, then contact
-  std::vector<std::uint32_t> wall_type_start;  // [type] its first entry in wall_order
-  std::vector<std::uint32_t> wall_type_fill;   // scratch of the counting sort
+  std::vector<std::uint32_t> wall_type_start;  // [type] its first entry in wall_order (kept: no allocation a step)
   std::vector<WallApplied> wall_applied;       // [wall_order entry] on the particle, in that order
   std::vector<BodyApplied> body_applied;       // [wall_order entry] on the body
   bool forces_valid = false;
@@ -715,15 +730,8 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t s = list.row_start[i]; s < list.row_start[i + 1]; ++s) impl.pair_row[s] = static_cast<std::uint32_t>(i);
     // The transpose, so each particle gathers its forces itself, in a fixed order.
-    impl.incoming_start.assign(n + 1, 0);
-    for (std::uint32_t j : list.partner) ++impl.incoming_start[j + 1];
-    for (std::size_t j = 0; j < n; ++j) impl.incoming_start[j + 1] += impl.incoming_start[j];
     detail::reserve_with_headroom(impl.incoming_slot, pairs);
-    impl.incoming_slot.resize(pairs);
-    {
-      std::vector<std::uint32_t> fill(impl.incoming_start.begin(), impl.incoming_start.end() - 1);
-      for (std::size_t s = 0; s < pairs; ++s) impl.incoming_slot[fill[list.partner[s]]++] = static_cast<std::uint32_t>(s);
-    }
+    group_by_key(pairs, n, [&](std::size_t s) { return list.partner[s]; }, impl.incoming_start, impl.incoming_slot);
     if (!impl.old_active.empty()) {
       auto& old_slot = impl.old_slot_of_id;
       old_slot.assign(p.next_id(), absent_slot);
@@ -1014,19 +1022,11 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     }
     impl.to_world.clear();
     for (const auto& body : geometry_) impl.to_world.push_back(body.orientation.toRotationMatrix());
-    // By pair type (a counting sort), contacts ascending within each.
-    auto& order = impl.wall_order;
-    auto& first = impl.wall_type_start;
-    first.assign(impl.pair_table.size() + 1, 0);
-    auto type_of = [&](const WallContact& contact) { return p.material[contact.slot] * n_materials + geometry_[contact.geometry].material; };
-    for (const DetectedContact& d : detected) ++first[type_of(d.key) + 1];
-    for (std::size_t type = 0; type + 1 < first.size(); ++type) first[type + 1] += first[type];
-    order.resize(detected.size());
-    {
-      std::vector<std::uint32_t>& fill = impl.wall_type_fill;
-      fill.assign(first.begin(), first.end() - 1);
-      for (std::size_t c = 0; c < detected.size(); ++c) order[fill[type_of(detected[c].key)]++] = static_cast<std::uint32_t>(c);
-    }
+    // By pair type, contacts ascending within each.
+    group_by_key(
+        detected.size(), impl.pair_table.size(),
+        [&](std::size_t c) { return p.material[detected[c].key.slot] * n_materials + geometry_[detected[c].key.geometry].material; },
+        impl.wall_type_start, impl.wall_order);
     impl.wall_applied.resize(detected.size());
     impl.body_applied.resize(detected.size());
     impl.forces_valid = true;
