@@ -16,11 +16,12 @@
 
 namespace tilth::plugin {
 
-// The functions of this header are templates on their number type T: double for one contact,
-// Lanes for four (lanes.hpp); always inlined, as lanes.hpp explains. They have no branch on a contact's data: both outcomes are
-// computed and `select` takes one, computed as a branch would compute it, so the results are
-// the same bit for bit either way; the outcome not taken may be inf or NaN (a division by a
-// zero length) and is never selected.
+// The contact functions below (down to the rolling parameters) are templates on their number
+// type T: double for one contact, Lanes for four (lanes.hpp), always inlined as lanes.hpp
+// explains. They have no branch on a contact's data: both outcomes are computed and `select`
+// takes one, computed as a branch would compute it, so the results are the same bit for bit
+// either way; the outcome not taken may be inf or NaN (a division by a zero length) and is
+// never selected. The epsd rolling spring and the bridge below are for one contact at a time.
 
 // Rotates a vector stored in a contact's history into the current tangent plane (normal to the
 // unit `n`), keeping its length: the tangential spring's delta_t, the rolling spring's torque.
