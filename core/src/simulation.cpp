@@ -608,10 +608,10 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
   [[maybe_unused]] const int threads = impl.threads;  // read by the OpenMP pragma only
   const double limit_sq = 0.25 * impl.skin * impl.skin;
 
+  // The material pair (pair_table index) of particle k's contacts with a body.
+  auto wall_type = [&](std::size_t k, const GeometryBody& body) -> std::size_t { return p.material[k] * n_materials + body.material; };
   // Reach (m) of a body's contacts with particles: the largest sphere plus the model's range.
-  auto body_reach = [&](const GeometryBody& body, std::size_t k) {
-    return p.radius[k] + impl.range_by_type[p.material[k] * n_materials + body.material];
-  };
+  auto body_reach = [&](const GeometryBody& body, std::size_t k) { return p.radius[k] + impl.range_by_type[wall_type(k, body)]; };
   auto body_moves = [](const GeometryBody& body) {
     return body.dynamics.has_value() || body.velocity.squaredNorm() > 0.0 || body.angular_velocity.squaredNorm() > 0.0;
   };
@@ -720,7 +720,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     const std::size_t pairs = list.pair_count(), n = p.size();
     detail::assign_with_headroom(impl.pair_history, pairs * stride, 0.0);
     detail::assign_with_headroom(impl.pair_active, pairs, std::uint8_t{0});
-    // Written by each step before any read (a contact's flush, or its end).
+    // Read by the gather only for slots in range this step, which the step's flush has written.
     for (auto* pair_vector : {&impl.pair_force, &impl.pair_torque_i, &impl.pair_torque_j}) {
       detail::reserve_with_headroom(*pair_vector, 3 * pairs);
       pair_vector->resize(3 * pairs);
@@ -906,13 +906,11 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
         const bool within = (position[i] - position[j]).squaredNorm() < reach * reach;
         in_range[count] = static_cast<std::uint32_t>(s);
         count += static_cast<std::size_t>(within);
-        // The contact ended (rare, so a branch that is almost never taken): forget it.
+        // The contact ended (rare, so a branch that is almost never taken): forget it. Its
+        // pair arrays are not read again until it is in range and written anew.
         if ((static_cast<unsigned>(!within) & static_cast<unsigned>(active_flag[s])) != 0U) {
           std::fill_n(impl.pair_history.data() + s * stride, stride, 0.0);
           active_flag[s] = 0;
-          std::fill_n(impl.pair_force.data() + 3 * s, 3, 0.0);
-          std::fill_n(impl.pair_torque_i.data() + 3 * s, 3, 0.0);
-          std::fill_n(impl.pair_torque_j.data() + 3 * s, 3, 0.0);
         }
       }
       for (std::size_t u = 0; u < count; ++u) {
@@ -950,7 +948,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       for (std::size_t c = c_begin; c < c_end; ++c) {
         const std::size_t k = candidates[c];
         const Vec3 local = to_local * (p.position[k] - body.position);
-        const double range = impl.range_by_type[p.material[k] * n_materials + body.material];
+        const double range = impl.range_by_type[wall_type(k, body)];
         std::size_t count = body.shape->find_contacts(local.data(), p.radius[k], range, found.data(), found.size());
         if (count > found.size()) {
           found.resize(count);
@@ -1025,7 +1023,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     // By pair type, contacts ascending within each.
     group_by_key(
         detected.size(), impl.pair_table.size(),
-        [&](std::size_t c) { return p.material[detected[c].key.slot] * n_materials + geometry_[detected[c].key.geometry].material; },
+        [&](std::size_t c) { return wall_type(detected[c].key.slot, geometry_[detected[c].key.geometry]); },
         impl.wall_type_start, impl.wall_order);
     impl.wall_applied.resize(detected.size());
     impl.body_applied.resize(detected.size());
@@ -1066,7 +1064,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       const Vec3 normal = rotation * Vec3(s.normal[0], s.normal[1], s.normal[2]);
       const double arm = p.radius[k] - s.overlap;
       const Vec3 relative = p.velocity[k] - arm * p.angular_velocity[k].cross(normal) - body.surface_velocity(point);
-      const std::size_t type = p.material[k] * n_materials + body.material;
+      const std::size_t type = wall_type(k, body);
       batches[type].add(static_cast<std::uint32_t>(at), s.overlap, normal, relative, p.angular_velocity[k], body.angular_velocity,
                         p.radius[k], 0.0, p.radius[k], p.mass[k], arm, 0.0, impl.next_wall_history.data() + c * stride, stride);
       if (batches[type].count == capacity) flush(type);

@@ -63,7 +63,7 @@ class HertzMindlin final : public abi::ContactModel {
     bridge_ = bridge;
     bridge_law_ = plugin::LiquidBridgeLaw(bridge);
     // Extra history only for the options that are on.
-    history_slots_ = 3;
+    history_slots_ = spring_slots;
     if (rolling_.epsd()) rolling_slot_ = std::exchange(history_slots_, history_slots_ + 3);
     if (bridge_.enabled()) bridge_slot_ = std::exchange(history_slots_, history_slots_ + 1);
   }
@@ -95,7 +95,7 @@ class HertzMindlin final : public abi::ContactModel {
   [[gnu::always_inline]] void contact(const plugin::ContactStateOf<T>& c, plugin::ContactResultOf<T> out, T* history) const noexcept {
     constexpr bool epsd = (options & epsd_option) != 0U, wet = (options & bridge_option) != 0U;
     constexpr bool cdt = (options & cdt_option) != 0U, constant = (options & constant_option) != 0U;
-    constexpr std::size_t contact_slots = epsd ? 6 : 3;  // delta_t, and the rolling spring
+    constexpr std::size_t contact_slots = spring_slots + (epsd ? 3 : 0);  // delta_t, and the rolling spring
     using plugin::select, plugin::splat;
     const T* n = c.normal;
     if constexpr (wet) {
@@ -142,6 +142,7 @@ class HertzMindlin final : public abi::ContactModel {
 
  private:
   // Rolling resistance (hertzian.hpp) and the bridge.
+  static constexpr std::size_t spring_slots = 3;  // delta_t: the history without options
   static constexpr unsigned epsd_option = plugin::epsd_rolling_option, cdt_option = plugin::cdt_rolling_option,
                             constant_option = plugin::constant_rolling_option, bridge_option = plugin::rolling_option_bits;
 
@@ -155,7 +156,8 @@ class HertzMindlin final : public abi::ContactModel {
   }
   template <unsigned options>
   void run_in_lanes(const abi::ContactBatch& batch) const noexcept {
-    plugin::for_each_contact_in_lanes<3>(batch, [this](const auto& c, auto out, auto* history) __attribute__((always_inline)) { contact<options>(c, out, history); });
+    plugin::for_each_contact_in_lanes<spring_slots>(
+        batch, [this](const auto& c, auto out, auto* history) __attribute__((always_inline)) { contact<options>(c, out, history); });
   }
 
   double youngs_{};          // E* (Pa)

@@ -326,7 +326,7 @@ class Jkr final : public abi::ContactModel {
     bridge_law_ = plugin::LiquidBridgeLaw(bridge);
     // Extra history only for the options that are on: the contact's own slots first (cleared
     // when it ends), then those that outlive a separation.
-    history_slots_ = 4;
+    history_slots_ = lane_contact_slots;
     if (rolling_.epsd()) rolling_slot_ = std::exchange(history_slots_, history_slots_ + 3);
     contact_slots_ = history_slots_;
     if (plasticity_ratio_ > 0.0) plastic_slot_ = std::exchange(history_slots_, history_slots_ + 1);
