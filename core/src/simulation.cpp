@@ -14,6 +14,7 @@
 #include <exception>
 #include <limits>
 #include <numbers>
+#include <numeric>
 #include <string>
 #include <tuple>
 #include <type_traits>
@@ -316,6 +317,7 @@ struct Simulation::Impl {
   std::vector<std::uint32_t> incoming_slot;
   std::vector<double> pair_history;             // [pairs * stride]
   std::vector<std::uint8_t> pair_active;        // 1 while within the model's range
+  std::vector<double> pair_reach_sq;            // m^2, (ri + rj + the model's range)^2, fixed from rebuild to rebuild
   std::vector<double> pair_force, pair_torque_i, pair_torque_j;  // [3 pairs], this step, for gathered sides
   // Who sums particle k's pair forces: a thread that computes every slot touching k adds them
   // to k as it goes (`summing_thread[k]`); the others (`gathered`) are summed from the pair
@@ -323,6 +325,15 @@ struct Simulation::Impl {
   std::vector<std::uint16_t> summing_thread;
   std::vector<std::vector<std::uint32_t>> summed_by_thread;  // [thread] the particles it sums
   std::vector<std::size_t> slot_chunk_end;  // [thread] end of its slots (the first begins at 0)
+  // [thread] end of the particles whose rows begin in its slots: its part of the kicks and the
+  // drift, so that it updates the particles whose forces it summed, in its own cache (a split
+  // of its own cost the two-thread step 1.5 times these loops' time, in lines moving between
+  // the cores).
+  std::vector<std::size_t> particle_chunk_end;
+  // [thread] its share of the pair work, adjusted at each rebuild by how long each thread's pair
+  // phase took since the last one (any split gives the same results), and those times (s).
+  std::vector<double> pair_share;
+  std::vector<double> pair_seconds;
   std::vector<std::uint32_t> gathered;
   int summing_team = 0;  // team size the assignment is for; 0 before the first
   std::vector<Vec3> position_at_build;
@@ -610,6 +621,12 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
 
   // The material pair (pair_table index) of particle k's contacts with a body.
   auto wall_type = [&](std::size_t k, const GeometryBody& body) -> std::size_t { return p.material[k] * n_materials + body.material; };
+  // Thread t's particles in the step's per-particle loops (equal parts until a list exists).
+  auto particle_range = [&](int team, int t) -> std::pair<std::size_t, std::size_t> {
+    const auto& ends = impl.particle_chunk_end;
+    if (ends.size() != static_cast<std::size_t>(team) || ends.back() != p.size()) return chunk(p.size(), team, t);
+    return {t == 0 ? 0 : ends[static_cast<std::size_t>(t) - 1], ends[static_cast<std::size_t>(t)]};
+  };
   // Reach (m) of a body's contacts with particles: the largest sphere plus the model's range.
   auto body_reach = [&](const GeometryBody& body, std::size_t k) { return p.radius[k] + impl.range_by_type[wall_type(k, body)]; };
   auto body_moves = [](const GeometryBody& body) {
@@ -623,6 +640,28 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     return true;
   };
 
+  // Moves each thread's share of the pair work halfway towards what would have made last
+  // interval's pair phases equally long; equal shares for a new team.
+  auto update_pair_shares = [&](int team) {
+    const auto size = static_cast<std::size_t>(team);
+    auto& share = impl.pair_share;
+    auto& seconds = impl.pair_seconds;
+    if (share.size() != size) share.assign(size, 1.0 / static_cast<double>(team));
+    const bool timed = seconds.size() == size && std::all_of(seconds.begin(), seconds.end(), [](double x) { return x > 0.0; });
+    if (timed) {
+      // A thread's speed is its share over its time; the shares that equalise the times are
+      // proportional to the speeds.
+      double speed_sum = 0.0;
+      for (std::size_t t = 0; t < size; ++t) speed_sum += share[t] / seconds[t];
+      for (std::size_t t = 0; t < size; ++t) share[t] = 0.5 * share[t] + 0.5 * (share[t] / seconds[t]) / speed_sum;
+      // Never so far from equal that one slow interval (a descheduled thread) starves a thread.
+      const double equal = 1.0 / static_cast<double>(team);
+      double total = 0.0;
+      for (double& x : share) total += (x = std::clamp(x, 0.5 * equal, 1.5 * equal));
+      for (double& x : share) x /= total;
+    }
+    seconds.assign(size, 0.0);
+  };
   // Which thread sums each particle's pair forces, for a team of `team`: the one whose chunk of
   // slots holds every slot touching the particle, else the gather. A thread adds its contacts
   // in slot order only when they all go through one batch type: one particle material.
@@ -643,13 +682,21 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     const std::size_t pairs = list.pair_count();
     std::uint64_t total = 0;
     for (std::size_t s = 0; s < pairs; ++s) total += 1 + contact_cost * impl.pair_active[s];
+    update_pair_shares(team);
+    // Where each thread's share of the cost ends.
+    std::vector<double> share_end(static_cast<std::size_t>(team));
+    std::partial_sum(impl.pair_share.begin(), impl.pair_share.end(), share_end.begin());
     auto& chunk_end = impl.slot_chunk_end;
     chunk_end.assign(static_cast<std::size_t>(team), pairs);
     std::uint64_t done = 0;
     for (std::size_t s = 0, t = 0; s < pairs && t + 1 < chunk_end.size(); ++s) {
       done += 1 + contact_cost * impl.pair_active[s];
-      while (t + 1 < chunk_end.size() && done * static_cast<std::uint64_t>(team) >= total * (t + 1)) chunk_end[t++] = s + 1;
+      while (t + 1 < chunk_end.size() && static_cast<double>(done) >= share_end[t] * static_cast<double>(total)) chunk_end[t++] = s + 1;
     }
+    impl.particle_chunk_end.assign(chunk_end.size(), n);
+    for (std::size_t t = 0; n > 0 && t + 1 < chunk_end.size(); ++t)
+      impl.particle_chunk_end[t] =
+          static_cast<std::size_t>(std::lower_bound(list.row_start.begin(), list.row_start.end() - 1, chunk_end[t]) - list.row_start.begin());
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t row_begin = list.row_start[k], row_end = list.row_start[k + 1];
       const std::uint32_t in_begin = impl.incoming_start[k], in_end = impl.incoming_start[k + 1];
@@ -727,8 +774,15 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     }
     detail::reserve_with_headroom(impl.pair_row, pairs);
     impl.pair_row.resize(pairs);
+    detail::reserve_with_headroom(impl.pair_reach_sq, pairs);
+    impl.pair_reach_sq.resize(pairs);
     for (std::size_t i = 0; i < n; ++i)
-      for (std::uint32_t s = list.row_start[i]; s < list.row_start[i + 1]; ++s) impl.pair_row[s] = static_cast<std::uint32_t>(i);
+      for (std::uint32_t s = list.row_start[i]; s < list.row_start[i + 1]; ++s) {
+        const std::size_t j = list.partner[s];
+        const double reach = p.radius[i] + p.radius[j] + impl.range_by_type[p.material[i] * n_materials + p.material[j]];
+        impl.pair_row[s] = static_cast<std::uint32_t>(i);
+        impl.pair_reach_sq[s] = reach * reach;
+      }
     // The transpose, so each particle gathers its forces itself, in a fixed order.
     detail::reserve_with_headroom(impl.incoming_slot, pairs);
     group_by_key(pairs, n, [&](std::size_t s) { return list.partner[s]; }, impl.incoming_start, impl.incoming_slot);
@@ -890,7 +944,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     const Vec3* position = p.position.data();
     const double* radius = p.radius.data();
     const MaterialId* material = p.material.data();
-    const double* range_of_type = impl.range_by_type.data();
+    const double* reach_sq = impl.pair_reach_sq.data();
     std::uint8_t* active_flag = impl.pair_active.data();
     // Two passes over each block of slots: the range test, whose outcome a branch would guess
     // wrong about half the time, only appends the slot to a list (branch-free); then the slots in
@@ -902,8 +956,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       std::size_t count = 0;
       for (std::size_t s = block_begin; s < block_end; ++s) {
         const std::size_t i = row[s], j = partner[s];
-        const double reach = radius[i] + radius[j] + range_of_type[material[i] * n_materials + material[j]];
-        const bool within = (position[i] - position[j]).squaredNorm() < reach * reach;
+        const bool within = (position[i] - position[j]).squaredNorm() < reach_sq[s];
         in_range[count] = static_cast<std::uint32_t>(s);
         count += static_cast<std::size_t>(within);
         // The contact ended (rare, so a branch that is almost never taken): forget it. Its
@@ -1147,7 +1200,10 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     }
     auto forces = [&] {
       if (t == 0) impl.gather_next.store(0, std::memory_order_relaxed);
+      const auto pair_start = std::chrono::steady_clock::now();
       pair_forces_and_detection(t, team);
+      if (static_cast<std::size_t>(t) < impl.pair_seconds.size())
+        impl.pair_seconds[static_cast<std::size_t>(t)] += std::chrono::duration<double>(std::chrono::steady_clock::now() - pair_start).count();
       sync(impl.phase_spin);  // B
       const std::size_t n = impl.gathered.size();
       constexpr std::size_t block = 512;
@@ -1156,9 +1212,9 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
              begin = impl.gather_next.fetch_add(block, std::memory_order_relaxed))
           gather(begin, std::min(n, begin + block));
       };
-      // The others gather while the stepping thread merges the wall contacts.
+      // The others gather while the stepping thread merges the wall contacts, then it helps.
       if (t == 0) guarded(failed_c, [&] { wall_merge(team); });
-      else gather_blocks();
+      gather_blocks();
       sync(impl.phase_spin);  // W
       if (failed_c) return;
       wall_compute(t, team);
@@ -1169,7 +1225,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     // The wall forces of the last force computation and the second half kick, for this
     // thread's particles (and the bodies, on the stepping thread).
     auto finish_step = [&](bool walls_pending) {
-      const auto [begin, end] = chunk(p.size(), team, t);
+      const auto [begin, end] = particle_range(team, t);
       if (walls_pending) add_wall_forces(begin, end);
       for (std::size_t k = begin; k < end; ++k) kick(k, std::false_type{});
       if (t == 0)
@@ -1191,7 +1247,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       // half kick and drift, and how far the particles are from where the list was built.
       {
         const std::size_t n = p.size();
-        const auto range = chunk(n, team, t);
+        const auto range = particle_range(team, t);
         const std::size_t begin = range.first, end = range.second;  // captured below: not a structured binding
         const bool measure = !impl.rebuild_needed && impl.position_at_build.size() == n;
         if (walls_pending) add_wall_forces(begin, end);

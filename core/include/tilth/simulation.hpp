@@ -98,6 +98,8 @@ class Simulation {
   void step(std::uint64_t count);
   RunResult run(const StopConditions& stop);
 
+  // Positions, velocities and flags may be changed between steps. Radii and materials are read
+  // by the contact search at neighbour-list rebuilds: add particles with add_particle.
   [[nodiscard]] ParticleStore& particles() { return particles_; }
   [[nodiscard]] const ParticleStore& particles() const { return particles_; }
   [[nodiscard]] double time() const { return time_; }
