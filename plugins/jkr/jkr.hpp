@@ -213,14 +213,15 @@ inline double fresh_start(double p, double q) noexcept {
 // from `s` (the previous step's). Writes the number of residual evaluations into `iterations`
 // when given. Requires delta_n above the minimum of the overlap relation (delta_c is above it);
 // below it, where no root exists, returns the point of closest approach, where r' = 0.
+// Relative step below which the next error is under a unit in the last place: Halley's error
+// is about C e^3 and Newton's K e^2 with C < 200, K < 13 on the stable branch above delta_c.
+inline constexpr double halley_tolerance = 5e-7, newton_tolerance = 2e-9;
+// A previous value off by more than this (relative Newton step) is replaced by fresh_start:
+// from there 3 iterations follow, fewer than from a start that far.
+inline constexpr double restart_step = 0.1;
+
 inline double stable_root(double p, double q, double s, int* iterations) noexcept {
-  // Relative step below which the next error is under a unit in the last place: Halley's error
-  // is about C e^3 and Newton's K e^2 with C < 200, K < 13 on the stable branch above delta_c.
-  constexpr double halley_tolerance = 5e-7, newton_tolerance = 2e-9;
   constexpr double bracket_tolerance = 4.0 * std::numeric_limits<double>::epsilon();
-  // A previous value off by more than this (relative Newton step) is replaced by fresh_start:
-  // from there 3 iterations follow, fewer than from a start that far.
-  constexpr double restart_step = 0.1;
   constexpr double infinity = std::numeric_limits<double>::infinity();
   // A usable start lies on the stable side (positive slope) and not far above the root (s^4 at
   // most 16 (q s + p), i.e. s at most twice the fixed point of s <- (q s + p)^(1/4), which also
@@ -272,6 +273,55 @@ inline double stable_root(double p, double q, double s, int* iterations) noexcep
   }
   if (iterations != nullptr) *iterations = count;
   return s;
+}
+
+// stable_root of the lanes in `wanted`, four contacts at once (0 in the others): the same
+// operations as one at a time along the usual path (a usable previous value, Halley or Newton
+// steps inside the bracket, converged within three steps), and stable_root itself for a lane
+// that leaves it, so the roots are the same bit for bit. Always inlined (it takes Lanes by value:
+// see lanes.hpp).
+[[nodiscard, gnu::always_inline]] inline plugin::Lanes stable_root_in_lanes(plugin::Lanes p, plugin::Lanes q, plugin::Lanes start,
+                                                                           plugin::LaneMask wanted) noexcept {
+  using plugin::Lanes, plugin::LaneMask, plugin::select, plugin::splat, plugin::magnitude;
+  constexpr double infinity = std::numeric_limits<double>::infinity();
+  constexpr int usual_steps = 3;
+  auto any = [](LaneMask mask) __attribute__((always_inline)) {
+    bool found = false;
+    for (std::size_t l = 0; l < plugin::lane_count; ++l) found = found || mask[l] != 0;
+    return found;
+  };
+  Lanes s = start;
+  const Lanes guess_cubed = s * s * s;
+  const LaneMask from_history = (s > 0.0) & (4.0 * guess_cubed > q) & (guess_cubed * s < infinity) & (guess_cubed * s <= 16.0 * (q * s + p));
+  LaneMask open = wanted & from_history;   // on the usual path, not converged yet
+  LaneMask left = wanted & ~from_history;  // for stable_root
+  Lanes root = splat<Lanes>(0.0), lower = splat<Lanes>(0.0), upper = splat<Lanes>(infinity);
+  for (int count = 1; count <= usual_steps && any(open); ++count) {
+    const Lanes s2 = s * s;
+    const Lanes residual = s2 * s2 - q * s - p;
+    const Lanes slope = 4.0 * s2 * s - q;
+    const LaneMask above = (slope > 0.0) & (residual >= 0.0);
+    upper = select(above, select(s < upper, s, upper), upper);
+    lower = select(above, lower, select(lower < s, s, lower));
+    LaneMask usual = slope > 0.0;
+    if (count == 1) usual &= ~(magnitude(residual) > restart_step * s * slope);
+    const Lanes half_curvature = 6.0 * s2 * residual;
+    const Lanes slope2 = slope * slope;
+    const LaneMask halley = magnitude(half_curvature) < 0.5 * slope2;
+    const Lanes step = select(halley, residual * slope / (slope2 - half_curvature), residual / slope);
+    const Lanes next = s - step;
+    const LaneMask converged = magnitude(step) <= select(halley, splat<Lanes>(halley_tolerance), splat<Lanes>(newton_tolerance)) * next;
+    usual &= (next >= lower) & (next <= upper) & (next <= 2.0 * s);
+    left |= open & ~usual;
+    open &= usual;
+    root = select(open & converged, next, root);
+    open &= ~converged;
+    s = next;
+  }
+  left |= open;
+  for (std::size_t l = 0; l < plugin::lane_count; ++l)
+    if (left[l] != 0) root[l] = stable_root(p[l], q[l], start[l], nullptr);
+  return root;
 }
 
 }  // namespace jkr_detail
@@ -384,9 +434,7 @@ class Jkr final : public abi::ContactModel {
     if (cohesive_) {
       T s{};
       if constexpr (in_lanes) {
-        for (std::size_t l = 0; l < plugin::lane_count; ++l)
-          if (elastic[l] != 0)
-            s[l] = jkr_detail::stable_root(c.effective_radius[l] * elastic_overlap[l], adhesion_ * c.effective_radius[l], history[3][l], nullptr);
+        s = jkr_detail::stable_root_in_lanes(c.effective_radius * elastic_overlap, adhesion_ * c.effective_radius, history[3], elastic);
       } else {
         s = jkr_detail::stable_root(c.effective_radius * elastic_overlap, adhesion_ * c.effective_radius, history[3], nullptr);
       }

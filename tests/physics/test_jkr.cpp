@@ -8,6 +8,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -329,6 +331,44 @@ TEST_SUITE("jkr") {
     int iterations = -1;
     CHECK(jkr::jkr_contact_radius(1e-6, seed_r_star, seed_youngs, 0.0, 0.0, &iterations) == std::sqrt(seed_r_star * 1e-6));
     CHECK(iterations == 0);
+  }
+
+  TEST_CASE("the contact-radius iteration on four contacts at once gives the roots of one at a time, bit for bit") {
+    // Every lane's start either follows the usual path (history close to the root: one to three
+    // steps in lanes) or leaves it (no history, far off, on the unstable side, NaN), in every
+    // mix, with lanes switched off among them.
+    const double delta_c = jkr::jkr_critical_overlap(seed_r_star, seed_youngs, seed_gamma);
+    const double q = jkr::jkr_adhesion_coefficient(seed_youngs, seed_gamma) * seed_r_star;
+    std::vector<std::pair<double, double>> cases;  // (p, start s)
+    for (double overlap : {delta_c * (1.0 - 1e-12), 0.9 * delta_c, 0.3 * delta_c, 0.0, 2e-7, 2e-6, 1e-5, 1e-3}) {
+      const double exact = jkr::jkr_contact_radius(overlap, seed_r_star, seed_youngs, seed_gamma, 0.0);
+      for (double guess : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(), 1e-300, 0.5 * exact, exact, exact * (1.0 + 1e-9),
+                           exact * (1.0 - 1e-7), exact * (1.0 + 1e-5), exact * (1.0 - 1e-4), exact * (1.0 + 1e-3), exact * 0.97,
+                           exact * 1.2, 2.0 * exact, 1e3 * exact})
+        cases.emplace_back(seed_r_star * overlap, std::sqrt(guess));
+    }
+    std::mt19937_64 random(2027);
+    std::uniform_int_distribution<std::size_t> pick(0, cases.size() - 1);
+    int mismatches = 0;
+    for (int trial = 0; trial < 4000; ++trial) {
+      tilth::plugin::Lanes p{}, start{};
+      tilth::plugin::LaneMask wanted{};
+      for (std::size_t l = 0; l < tilth::plugin::lane_count; ++l) {
+        const auto& [p_l, s_l] = cases[pick(random)];
+        p[l] = p_l, start[l] = s_l, wanted[l] = (trial + l) % 7 == 0 ? 0 : -1;
+      }
+      const tilth::plugin::Lanes q_lanes = tilth::plugin::splat<tilth::plugin::Lanes>(q);
+      const tilth::plugin::Lanes roots = jkr::jkr_detail::stable_root_in_lanes(p, q_lanes, start, wanted);
+      for (std::size_t l = 0; l < tilth::plugin::lane_count; ++l) {
+        const double expected = wanted[l] != 0 ? jkr::jkr_detail::stable_root(p[l], q, start[l], nullptr) : 0.0;
+        if (std::bit_cast<std::uint64_t>(roots[l]) != std::bit_cast<std::uint64_t>(expected)) {
+          ++mismatches;
+          INFO("p " << p[l] << ", start " << start[l] << ": lanes " << roots[l] << ", one at a time " << expected);
+          CHECK(false);
+        }
+      }
+    }
+    CHECK(mismatches == 0);
   }
 
   TEST_CASE("the Coulomb limit uses |F_JKR + 2 F_pullout| when the contact is cohesive") {
