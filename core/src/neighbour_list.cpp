@@ -134,14 +134,20 @@ void NeighbourList::build_rows(std::size_t block, const std::vector<Vec3>& posit
   cursor.near_of = std::numeric_limits<std::size_t>::max();
   cursor.row_cursor.fill(0);
   for (std::size_t i = begin; i < end; ++i) {
-    row.clear();
+    std::size_t found = 0;  // partners in row[0, found)
     const std::size_t c = particle_cell_[i];
+    // Both tests of a candidate decide about half the time which way they go, so neither is a
+    // branch: every candidate is written at row[found], and found advances when it passes.
     auto test_cell = [&](std::size_t neighbour_cell) {
-      for (std::uint32_t s = cell_start_[neighbour_cell]; s < cell_start_[neighbour_cell + 1]; ++s) {
+      const std::uint32_t first = cell_start_[neighbour_cell], last = cell_start_[neighbour_cell + 1];
+      if (row.size() < found + (last - first)) row.resize(2 * (found + (last - first)));
+      for (std::uint32_t s = first; s < last; ++s) {
         const std::uint32_t j = cell_particles_[s];
-        if (id != nullptr ? (*id)[j] <= (*id)[i] : j <= i) continue;
+        const bool after = id != nullptr ? (*id)[j] > (*id)[i] : j > i;
         const double reach = radius[i] + radius[j] + extra;
-        if ((position[i] - position[j]).squaredNorm() < reach * reach) row.push_back(j);
+        const bool near = (position[i] - position[j]).squaredNorm() < reach * reach;
+        row[found] = j;
+        found += static_cast<std::size_t>(after & near);
       }
     };
     if (sparse_) {
@@ -153,9 +159,10 @@ void NeighbourList::build_rows(std::size_t block, const std::vector<Vec3>& posit
         for (std::size_t y = cy > 0 ? cy - 1 : 0; y <= std::min(cy + 1, dims[1] - 1); ++y)
           for (std::size_t x = cx > 0 ? cx - 1 : 0; x <= std::min(cx + 1, dims[0] - 1); ++x) test_cell((z * dims[1] + y) * dims[0] + x);
     }
-    std::sort(row.begin(), row.end());
-    out.partner.insert(out.partner.end(), row.begin(), row.end());
-    out.row_size[i - begin] = static_cast<std::uint32_t>(row.size());
+    const auto row_end = row.begin() + static_cast<std::ptrdiff_t>(found);
+    std::sort(row.begin(), row_end);
+    out.partner.insert(out.partner.end(), row.begin(), row_end);
+    out.row_size[i - begin] = static_cast<std::uint32_t>(found);
   }
 }
 
