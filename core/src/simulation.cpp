@@ -14,7 +14,6 @@
 #include <exception>
 #include <limits>
 #include <numbers>
-#include <numeric>
 #include <string>
 #include <tuple>
 #include <type_traits>
@@ -285,6 +284,46 @@ class StepBarrier {
   std::atomic<int> sleepers_{0};
 };
 
+// Each thread's share of a phase's work, adjusted from how long each thread's part took (any
+// split gives the same results: each contact is computed on its own).
+struct WorkShares {
+  std::vector<double> share;    // [thread], summing to 1
+  std::vector<double> seconds;  // [thread] time in the phase since the last update
+
+  // Moves each share halfway towards what would have made the timed parts equally long; equal
+  // shares for a new team.
+  void update(int team) {
+    const auto size = static_cast<std::size_t>(team);
+    const double equal = 1.0 / static_cast<double>(team);
+    if (share.size() != size) share.assign(size, equal);
+    if (seconds.size() == size && std::all_of(seconds.begin(), seconds.end(), [](double x) { return x > 0.0; })) {
+      // A thread's speed is its share over its time; the shares that equalise the times are
+      // proportional to the speeds.
+      double speed_sum = 0.0;
+      for (std::size_t t = 0; t < size; ++t) speed_sum += share[t] / seconds[t];
+      for (std::size_t t = 0; t < size; ++t) share[t] = 0.5 * share[t] + 0.5 * (share[t] / seconds[t]) / speed_sum;
+      // Never so far from equal that one slow interval (a descheduled thread) starves a thread.
+      double total = 0.0;
+      for (double& x : share) total += (x = std::clamp(x, 0.5 * equal, 1.5 * equal));
+      for (double& x : share) x /= total;
+    }
+    seconds.assign(size, 0.0);
+  }
+  void add_time(int t, std::chrono::steady_clock::time_point since) {
+    if (static_cast<std::size_t>(t) < seconds.size())
+      seconds[static_cast<std::size_t>(t)] += std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+  }
+  // Where thread t's part of `count` items ends (the first begins at 0); equal parts before the
+  // first update for this team.
+  [[nodiscard]] std::size_t part_end(std::size_t count, int team, int t) const {
+    if (t + 1 >= team) return count;
+    if (share.size() != static_cast<std::size_t>(team)) return chunk(count, team, t).second;
+    double end = 0.0;
+    for (int u = 0; u <= t; ++u) end += share[static_cast<std::size_t>(u)];
+    return std::min(count, static_cast<std::size_t>(end * static_cast<double>(count)));
+  }
+};
+
 // A wall contact's force and torque on its particle, added to it after its pair forces.
 struct WallApplied {
   std::uint32_t slot;  // particle
@@ -330,10 +369,9 @@ struct Simulation::Impl {
   // of its own cost the two-thread step 1.5 times these loops' time, in lines moving between
   // the cores).
   std::vector<std::size_t> particle_chunk_end;
-  // [thread] its share of the pair work, adjusted at each rebuild by how long each thread's pair
-  // phase took since the last one (any split gives the same results), and those times (s).
-  std::vector<double> pair_share;
-  std::vector<double> pair_seconds;
+  // Each thread's share of the pair work and of the wall contacts, adjusted at each rebuild by
+  // how long its part took since the last one.
+  WorkShares pair_shares, wall_shares;
   std::vector<std::uint32_t> gathered;
   int summing_team = 0;  // team size the assignment is for; 0 before the first
   std::vector<Vec3> position_at_build;
@@ -640,28 +678,6 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     return true;
   };
 
-  // Moves each thread's share of the pair work halfway towards what would have made last
-  // interval's pair phases equally long; equal shares for a new team.
-  auto update_pair_shares = [&](int team) {
-    const auto size = static_cast<std::size_t>(team);
-    auto& share = impl.pair_share;
-    auto& seconds = impl.pair_seconds;
-    if (share.size() != size) share.assign(size, 1.0 / static_cast<double>(team));
-    const bool timed = seconds.size() == size && std::all_of(seconds.begin(), seconds.end(), [](double x) { return x > 0.0; });
-    if (timed) {
-      // A thread's speed is its share over its time; the shares that equalise the times are
-      // proportional to the speeds.
-      double speed_sum = 0.0;
-      for (std::size_t t = 0; t < size; ++t) speed_sum += share[t] / seconds[t];
-      for (std::size_t t = 0; t < size; ++t) share[t] = 0.5 * share[t] + 0.5 * (share[t] / seconds[t]) / speed_sum;
-      // Never so far from equal that one slow interval (a descheduled thread) starves a thread.
-      const double equal = 1.0 / static_cast<double>(team);
-      double total = 0.0;
-      for (double& x : share) total += (x = std::clamp(x, 0.5 * equal, 1.5 * equal));
-      for (double& x : share) x /= total;
-    }
-    seconds.assign(size, 0.0);
-  };
   // Which thread sums each particle's pair forces, for a team of `team`: the one whose chunk of
   // slots holds every slot touching the particle, else the gather. A thread adds its contacts
   // in slot order only when they all go through one batch type: one particle material.
@@ -682,16 +698,14 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     const std::size_t pairs = list.pair_count();
     std::uint64_t total = 0;
     for (std::size_t s = 0; s < pairs; ++s) total += 1 + contact_cost * impl.pair_active[s];
-    update_pair_shares(team);
-    // Where each thread's share of the cost ends.
-    std::vector<double> share_end(static_cast<std::size_t>(team));
-    std::partial_sum(impl.pair_share.begin(), impl.pair_share.end(), share_end.begin());
+    impl.pair_shares.update(team);
+    impl.wall_shares.update(team);
     auto& chunk_end = impl.slot_chunk_end;
     chunk_end.assign(static_cast<std::size_t>(team), pairs);
     std::uint64_t done = 0;
     for (std::size_t s = 0, t = 0; s < pairs && t + 1 < chunk_end.size(); ++s) {
       done += 1 + contact_cost * impl.pair_active[s];
-      while (t + 1 < chunk_end.size() && static_cast<double>(done) >= share_end[t] * static_cast<double>(total)) chunk_end[t++] = s + 1;
+      while (t + 1 < chunk_end.size() && done >= impl.pair_shares.part_end(total, team, static_cast<int>(t))) chunk_end[t++] = s + 1;
     }
     impl.particle_chunk_end.assign(chunk_end.size(), n);
     for (std::size_t t = 0; n > 0 && t + 1 < chunk_end.size(); ++t)
@@ -1085,7 +1099,8 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
   auto wall_compute = [&](int t, int team) {
     const auto& detected = impl.detected;
     const auto& order = impl.wall_order;
-    const auto [begin, end] = chunk(order.size(), team, t);
+    const std::size_t begin = t == 0 ? 0 : impl.wall_shares.part_end(order.size(), team, t - 1);
+    const std::size_t end = impl.wall_shares.part_end(order.size(), team, t);
     auto& batches = impl.wall_batches[static_cast<std::size_t>(t)];
     const std::size_t capacity = std::min<std::size_t>(end - begin, pair_batch_capacity);
     for (auto& batch : batches) batch.prepare(capacity, stride);
@@ -1202,8 +1217,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       if (t == 0) impl.gather_next.store(0, std::memory_order_relaxed);
       const auto pair_start = std::chrono::steady_clock::now();
       pair_forces_and_detection(t, team);
-      if (static_cast<std::size_t>(t) < impl.pair_seconds.size())
-        impl.pair_seconds[static_cast<std::size_t>(t)] += std::chrono::duration<double>(std::chrono::steady_clock::now() - pair_start).count();
+      impl.pair_shares.add_time(t, pair_start);
       sync(impl.phase_spin);  // B
       const std::size_t n = impl.gathered.size();
       constexpr std::size_t block = 512;
@@ -1217,7 +1231,9 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       gather_blocks();
       sync(impl.phase_spin);  // W
       if (failed_c) return;
+      const auto wall_start = std::chrono::steady_clock::now();
       wall_compute(t, team);
+      impl.wall_shares.add_time(t, wall_start);
       gather_blocks();
       sync(impl.phase_spin);  // C
       if (t == 0) wall_finish();

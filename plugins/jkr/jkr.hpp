@@ -308,7 +308,8 @@ inline double stable_root(double p, double q, double s, int* iterations) noexcep
     const Lanes half_curvature = 6.0 * s2 * residual;
     const Lanes slope2 = slope * slope;
     const LaneMask halley = magnitude(half_curvature) < 0.5 * slope2;
-    const Lanes step = select(halley, residual * slope / (slope2 - half_curvature), residual / slope);
+    // One division of the chosen operands: the operation of the chosen step.
+    const Lanes step = select(halley, residual * slope, residual) / select(halley, slope2 - half_curvature, slope);
     const Lanes next = s - step;
     const LaneMask converged = magnitude(step) <= select(halley, splat<Lanes>(halley_tolerance), splat<Lanes>(newton_tolerance)) * next;
     usual &= (next >= lower) & (next <= upper) & (next <= 2.0 * s);
