@@ -365,9 +365,9 @@ struct Simulation::Impl {
   std::vector<std::vector<std::uint32_t>> summed_by_thread;  // [thread] the particles it sums
   std::vector<std::size_t> slot_chunk_end;  // [thread] end of its slots (the first begins at 0)
   // [thread] end of the particles whose rows begin in its slots: its part of the kicks and the
-  // drift, so that it updates the particles whose forces it summed, in its own cache (a split
-  // of its own cost the two-thread step 1.5 times these loops' time, in lines moving between
-  // the cores).
+  // drift, so that it updates the particles whose forces it summed, in its own cache (with equal
+  // counts instead, one thread's kicks took 1.45 times the other's: the particles between the
+  // two boundaries moved between the cores' caches twice a step).
   std::vector<std::size_t> particle_chunk_end;
   // Each thread's share of the pair work and of the wall contacts, adjusted at each rebuild by
   // how long its part took since the last one.
