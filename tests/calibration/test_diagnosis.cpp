@@ -404,3 +404,45 @@ TEST_SUITE("diagnosis") {
     CHECK(summary.confusion.size() == 1);
   }
 }
+
+TEST_SUITE("diagnosis") {
+  TEST_CASE("twins with repeats: the mean of the repeats, its sd, and the seed noise averaged down") {
+    StandInSimulator simulator;
+    StandInSimulator noiseless(0.0);
+    const auto ids = simulator.observables();
+    const auto tau = simulator.seed_noise_sd();
+    TwinOptions options;
+    options.cases = 40;
+    options.seed = 11;
+    const auto sd = twin_measurement_sd(simulator, options);
+    // Mean square of (measured - noise-free truth) in units of one repeat's total sd.
+    const auto mean_square_error = [&](const std::vector<TwinCase>& cases, int repeats) {
+      double sum = 0.0;
+      int n = 0;
+      for (const auto& c : cases) {
+        Eigen::MatrixXd x(1, static_cast<Eigen::Index>(c.answer.parameters.size()));
+        for (std::size_t j = 0; j < c.answer.parameters.size(); ++j) x(0, static_cast<Eigen::Index>(j)) = c.answer.parameters[j];
+        const Eigen::MatrixXd exact = noiseless.simulate(c.answer.truth, x, 1, "exact").value;
+        REQUIRE(c.measurements.size() == ids.size());
+        for (std::size_t k = 0; k < ids.size(); ++k) {
+          const auto& m = c.measurements[k];
+          CHECK(m.repeats == repeats);
+          CHECK(m.sd == doctest::Approx(sd[k] / std::sqrt(static_cast<double>(repeats))));
+          const double error = (m.value - exact(0, static_cast<Eigen::Index>(k))) / std::hypot(sd[k], tau[k]);
+          sum += error * error;
+          ++n;
+        }
+      }
+      return sum / n;
+    };
+    const auto single = generate_twins(simulator, options);
+    options.repeats = 4;
+    const auto averaged = generate_twins(simulator, options);
+    // The same truths (the repeats change only the measurements) ...
+    for (std::size_t c = 0; c < single.size(); ++c) CHECK(averaged[c].answer.parameters == single[c].answer.parameters);
+    // ... measured with a quarter of the variance: about 1 and 0.25 over 40 x 13 draws.
+    const double one = mean_square_error(single, 1), four = mean_square_error(averaged, 4);
+    CHECK(one == doctest::Approx(1.0).epsilon(0.3));
+    CHECK(four == doctest::Approx(0.25).epsilon(0.3));
+  }
+}

@@ -210,7 +210,9 @@ ex::ObservableFile measurement_file(const std::vector<dx::Measurement>& measurem
         record->conditions.emplace_back(item.substr(0, eq), ex::Value(value));
       }
     }
-    record->observables.push_back({m.id.observable, {m.value, m.sd, m.repeats, m.lower_bound}, m.id.unit.empty() ? "1" : m.id.unit});
+    // The file states the sd of one repeat (read_measurements divides it by sqrt(n) again).
+    const double repeat_sd = m.repeats > 1 ? m.sd * std::sqrt(static_cast<double>(m.repeats)) : m.sd;
+    record->observables.push_back({m.id.observable, {m.value, repeat_sd, m.repeats, m.lower_bound}, m.id.unit.empty() ? "1" : m.id.unit});
   }
   return file;
 }
@@ -272,9 +274,10 @@ int twin_generate(std::span<const std::string> raw) {
   spec.push_back({"out", true, "twin folder to write (required)"});
   spec.push_back({"noise", true, "measurement sd as a fraction of each observable's spread over the box (default 0.08)"});
   spec.push_back({"noise-runs", true, "baseline runs that measure that spread (default 16)"});
+  spec.push_back({"repeats", true, "repeats of each truth averaged into a measurement, as a laboratory repeats a test (default 1)"});
   const cli::Arguments args("twin generate", raw, spec);
   if (args.help_requested()) {
-    fmt::print("usage: tilth-calibrate twin generate --cases N --seed S --out DIR [--simulator dem|analytic] [--suite FILE] [--jobs N]\n{}",
+    fmt::print("usage: tilth-calibrate twin generate --cases N --seed S --out DIR [--repeats R] [--simulator dem|analytic] [--suite FILE] [--jobs N]\n{}",
                args.option_help());
     return 0;
   }
@@ -287,6 +290,7 @@ int twin_generate(std::span<const std::string> raw) {
   options.seed = args.seed("seed", 1);
   options.noise_fraction = args.number("noise", 0.08);
   options.noise_reference_runs = args.integer("noise-runs", 16, 2, 100000);
+  options.repeats = args.integer("repeats", 1, 1, 1000);
   const auto cases = dx::generate_twins(*session.simulator, options);
   const auto sd = dx::twin_measurement_sd(*session.simulator, options);
   json::Value answers = json::Value::array();
@@ -295,8 +299,9 @@ int twin_generate(std::span<const std::string> raw) {
     answers.push_back(answer_json(c.answer, parameters));
     const fs::path folder = out / case_name(c.answer.index);
     fs::create_directories(folder);
-    ex::write_observable_file(measurement_file(c.measurements, fmt::format("twin {} of seed {}: measurements with noise (sd = {} x the spread over the box)",
-                                                                          case_name(c.answer.index), options.seed, options.noise_fraction)),
+    ex::write_observable_file(measurement_file(c.measurements, fmt::format("twin {} of seed {}: measurements with noise (sd = {} x the spread over the box){}",
+                                                                          case_name(c.answer.index), options.seed, options.noise_fraction,
+                                                                          options.repeats > 1 ? fmt::format(", each the mean of {} repeats", options.repeats) : "")),
                               folder / "measurements.yaml");
   }
   fs::create_directories(out / "sealed");
@@ -314,6 +319,7 @@ int twin_generate(std::span<const std::string> raw) {
   setup.set("cases", json::Value(options.cases));
   setup.set("seed", json::Value(static_cast<double>(options.seed)));
   setup.set("noise_fraction", json::Value(options.noise_fraction));
+  setup.set("repeats", json::Value(options.repeats));
   json::Value noise = json::Value::object();
   const auto ids = session.simulator->observables();
   for (std::size_t k = 0; k < ids.size(); ++k) noise.set(ids[k].label(), json::Value(sd[k]));
@@ -339,9 +345,10 @@ int twin_diagnose(std::span<const std::string> raw) {
   auto spec = simulator_options();
   spec.push_back({"ablation", false, "also diagnose each case from its repose-angle measurements alone"});
   spec.push_back({"no-confirm", false, "skip the confirmatory simulations"});
+  spec.push_back({"resume", false, "keep the cases already diagnosed (their diagnosis.json written after measurements.yaml)"});
   const cli::Arguments args("twin diagnose", raw, spec);
   if (args.help_requested()) {
-    fmt::print("usage: tilth-calibrate twin diagnose DIR [--ablation] [--jobs N]\n{}", args.option_help());
+    fmt::print("usage: tilth-calibrate twin diagnose DIR [--ablation] [--resume] [--jobs N]\n{}", args.option_help());
     return 0;
   }
   if (args.positional().size() != 1) throw cli::UsageError("twin diagnose: give the twin folder");
@@ -357,7 +364,17 @@ int twin_diagnose(std::span<const std::string> raw) {
   for (const auto& entry : fs::directory_iterator(directory))
     if (entry.is_directory() && entry.path().filename().string().starts_with("case-")) folders.push_back(entry.path());
   std::sort(folders.begin(), folders.end());
+  // A report is written whole at its case's end, so a diagnosis.json newer than the case's
+  // measurements is a finished diagnosis of them.
+  const auto diagnosed = [](const fs::path& folder, const fs::path& report) {
+    return fs::exists(folder / report / "diagnosis.json") &&
+           fs::last_write_time(folder / report / "diagnosis.json") >= fs::last_write_time(folder / "measurements.yaml");
+  };
   for (const auto& folder : folders) {
+    if (args.flag("resume") && diagnosed(folder, "diagnosis") && (!args.flag("ablation") || diagnosed(folder, "ablation"))) {
+      fmt::print("{}: diagnosed before (kept)\n", folder.filename().string());
+      continue;
+    }
     std::vector<std::string> notes;
     const auto measurements = read_measurements(folder / "measurements.yaml", ids, {}, {}, notes);
     const auto t0 = std::chrono::steady_clock::now();

@@ -157,11 +157,15 @@ std::string read_text_file(const std::filesystem::path& file) {
 }
 
 void write_text_file(const std::filesystem::path& file, std::string_view text) {
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  // Through a temporary and a rename: a killed process leaves the old file or the new one,
+  // never half of one (resumed commands trust what they find).
+  const std::filesystem::path temporary = file.string() + ".part";
+  std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
   if (!out) throw InputError(fmt::format("{}: cannot open the file for writing", file.string()));
   out.write(text.data(), static_cast<std::streamsize>(text.size()));
   out.close();
   if (!out) throw InputError(fmt::format("{}: write error", file.string()));
+  std::filesystem::rename(temporary, file);
 }
 
 CsvTable read_csv(const std::filesystem::path& file) { return parse_csv(read_text_file(file), file); }

@@ -166,7 +166,6 @@ Verdict verdict_from_json(const json::Value& root) {
 
 void write_report(const Diagnosis& d, const fs::path& directory, const std::string& gnuplot) {
   fs::create_directories(directory);
-  json::write_file(directory / "diagnosis.json", to_json(d));
   ReportDocument report;
   report.heading(2, describe_verdict(d.verdict));
   report.paragraph(d.verdict.explanation + ".");
@@ -318,6 +317,8 @@ plot "gap.dat" using 2:3:4:xtic(1) notitle lc rgb "#7d3c98"
     report.paragraph("Figures not drawn (" + message + "); their data and script are in this folder.");
   }
   report.write(directory, "Sim-to-real gap diagnosis");
+  // Last, so that a diagnosis.json stands for a finished report (twin diagnose --resume).
+  json::write_file(directory / "diagnosis.json", to_json(d));
 }
 
 }  // namespace tilth::calibration::diagnosis

@@ -119,18 +119,27 @@ std::vector<TwinCase> generate_twins(Simulator& simulator, const TwinOptions& op
     else if (a.category == "decoy") a.accepted = {"none", "not-identifiable"};
     else a.accepted = {a.truth.name()};
 
-    Eigen::MatrixXd point(1, static_cast<Eigen::Index>(a.parameters.size()));
-    for (std::size_t j = 0; j < a.parameters.size(); ++j) point(0, static_cast<Eigen::Index>(j)) = a.parameters[j];
-    const RunOutputs truth = simulator.simulate(a.truth, point, a.seed, fmt::format("twin:case-{}", a.index));
+    const int repeats = std::max(1, options.repeats);
+    Eigen::MatrixXd points(repeats, static_cast<Eigen::Index>(a.parameters.size()));
+    for (int r = 0; r < repeats; ++r)
+      for (std::size_t j = 0; j < a.parameters.size(); ++j) points(r, static_cast<Eigen::Index>(j)) = a.parameters[j];
+    const RunOutputs truth = simulator.simulate(a.truth, points, a.seed, fmt::format("twin:case-{}", a.index));
     SeededRandom noise(a.seed ^ 0xA5A5A5A5ULL);
     for (std::size_t k = 0; k < observables.size(); ++k) {
       const auto column = static_cast<Eigen::Index>(k);
-      const double value = truth.value(0, column);
-      const double e = noise.standard_normal();
-      if (!std::isfinite(value) || !(sd[k] > 0.0)) continue;
-      // A censored truth is reported as the rig reports it: its limit, as a lower bound, no noise.
-      if (truth.lower_bound(0, column)) twin.measurements.push_back({observables[k], value, sd[k], 1, true});
-      else twin.measurements.push_back({observables[k], value + sd[k] * e, sd[k], 1});
+      // Each repeat gets its own measurement noise; a censored repeat is reported as the rig
+      // reports it, at its limit without noise, and makes the mean a lower bound.
+      double sum = 0.0;
+      bool measured = sd[k] > 0.0, censored = false;
+      for (int r = 0; r < repeats; ++r) {
+        const double value = truth.value(r, column);
+        const double e = noise.standard_normal();
+        measured = measured && std::isfinite(value);
+        censored = censored || truth.lower_bound(r, column);
+        sum += truth.lower_bound(r, column) ? value : value + sd[k] * e;
+      }
+      // Measurement::sd is that of the reported mean.
+      if (measured) twin.measurements.push_back({observables[k], sum / repeats, sd[k] / std::sqrt(static_cast<double>(repeats)), repeats, censored});
     }
     cases.push_back(std::move(twin));
   }

@@ -44,6 +44,7 @@ std::string format_level(double value);
 std::optional<double> parse_number(std::string_view text);
 
 std::string read_text_file(const std::filesystem::path& file);
+// Whole or not at all (a temporary FILE.part renamed over FILE).
 void write_text_file(const std::filesystem::path& file, std::string_view text);
 
 }  // namespace tilth::calibration

@@ -21,6 +21,10 @@ struct TwinOptions {
   // calibration box, estimated from `noise_reference_runs` baseline runs at seeded points.
   double noise_fraction = 0.08;
   int noise_reference_runs = 16;
+  // Repeats of each case's truth (seeds seed, seed + 1, ...), averaged as a laboratory averages
+  // repeated tests: the file states the mean, the sd of one repeat and the count, so the
+  // diagnosis counts the simulator's seed noise and the measurement noise once per repeat.
+  int repeats = 1;
   // Shares of the truth categories (normalised): none, one effect, two effects, decoy.
   double share_none = 0.2, share_one = 0.5, share_two = 0.15, share_decoy = 0.15;
   // An effect's magnitude (its parameter's distance from off over the range) is drawn in
