@@ -157,6 +157,9 @@ struct Source {
 // A particle slot that does not exist (of an id with no slot in the old list).
 constexpr auto absent_slot = std::numeric_limits<std::uint32_t>::max();
 
+// Index of the contact between materials a and b in the per-pair tables of n materials.
+constexpr std::size_t material_pair(std::size_t a, std::size_t b, std::size_t n) { return a * n + b; }
+
 // Splits [0, n) into `parts` contiguous ranges; range `k` is [begin, end).
 std::pair<std::size_t, std::size_t> chunk(std::size_t n, int parts, int k) {
   const auto p = static_cast<std::size_t>(parts), i = static_cast<std::size_t>(k);
@@ -472,8 +475,8 @@ void Simulation::set_interaction(MaterialId a, MaterialId b, const std::string& 
   PairInteraction interaction{model, parameters, host_->create_contact_model(model, setup), 0};
   interaction.history_slots = interaction.model->history_slots();
   const std::size_t n = materials_.size();
-  impl_->pair_table[a * n + b] = interaction;
-  impl_->pair_table[b * n + a] = interaction;
+  impl_->pair_table[material_pair(a, b, n)] = interaction;
+  impl_->pair_table[material_pair(b, a, n)] = interaction;
 }
 
 GeometryId Simulation::add_geometry(GeometryBody body) {
@@ -487,7 +490,7 @@ GeometryId Simulation::add_geometry(GeometryBody body) {
     for (MaterialId m : particles_.material) present[m] = true;
     for (const auto& s : impl_->sources) present[s.material] = true;
     for (std::size_t m = 0; m < materials_.size(); ++m)
-      if (present[m] && !impl_->pair_table[m * materials_.size() + body.material])
+      if (present[m] && !impl_->pair_table[material_pair(m, body.material, materials_.size())])
         throw Error(fmt::format("geometry '{}': no interaction is defined between materials '{}' and '{}'", body.name,
                                 materials_[m].name, materials_[body.material].name));
   }
@@ -558,7 +561,7 @@ void Simulation::initialise() {
     for (std::size_t b = 0; b < n; ++b) {
       const bool meets = particle_material[b] ||
                          std::any_of(geometry_.begin(), geometry_.end(), [&](const GeometryBody& g) { return g.material == b; });
-      if (meets && !impl.pair_table[a * n + b])
+      if (meets && !impl.pair_table[material_pair(a, b, n)])
         throw Error(fmt::format("no interaction is defined between materials '{}' and '{}'", materials_[a].name, materials_[b].name));
     }
   }
@@ -572,7 +575,7 @@ void Simulation::initialise() {
     if (!particle_material[a]) continue;
     const double mass = materials_[a].density * 4.0 / 3.0 * std::numbers::pi * min_radius * min_radius * min_radius;
     for (std::size_t b = 0; b < n; ++b)
-      if (auto& entry = impl.pair_table[a * n + b]; entry) dt_limit = std::min(dt_limit, entry->model->critical_time_step(min_radius, mass));
+      if (auto& entry = impl.pair_table[material_pair(a, b, n)]; entry) dt_limit = std::min(dt_limit, entry->model->critical_time_step(min_radius, mass));
   }
   if (settings_.time_step) {
     if (!(*settings_.time_step > 0.0)) throw Error("time_step must be positive");
@@ -658,7 +661,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
   const double limit_sq = 0.25 * impl.skin * impl.skin;
 
   // The material pair (pair_table index) of particle k's contacts with a body.
-  auto wall_type = [&](std::size_t k, const GeometryBody& body) -> std::size_t { return p.material[k] * n_materials + body.material; };
+  auto wall_type = [&](std::size_t k, const GeometryBody& body) -> std::size_t { return material_pair(p.material[k], body.material, n_materials); };
   // Thread t's particles in the step's per-particle loops (equal parts until a list exists).
   auto particle_range = [&](int team, int t) -> std::pair<std::size_t, std::size_t> {
     const auto& ends = impl.particle_chunk_end;
@@ -793,7 +796,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t s = list.row_start[i]; s < list.row_start[i + 1]; ++s) {
         const std::size_t j = list.partner[s];
-        const double reach = p.radius[i] + p.radius[j] + impl.range_by_type[p.material[i] * n_materials + p.material[j]];
+        const double reach = p.radius[i] + p.radius[j] + impl.range_by_type[material_pair(p.material[i], p.material[j], n_materials)];
         impl.pair_row[s] = static_cast<std::uint32_t>(i);
         impl.pair_reach_sq[s] = reach * reach;
       }
@@ -983,7 +986,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       for (std::size_t u = 0; u < count; ++u) {
         const std::size_t s = in_range[u];
         const std::size_t i = row[s], j = partner[s];
-        const std::size_t type = material[i] * n_materials + material[j];
+        const std::size_t type = material_pair(material[i], material[j], n_materials);
         active_flag[s] = 1;
         const Vec3 offset = position[i] - position[j];
         const double distance = std::sqrt(offset.squaredNorm());
