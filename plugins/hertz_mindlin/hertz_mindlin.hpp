@@ -157,7 +157,7 @@ class HertzMindlin final : public abi::ContactModel {
   template <unsigned options>
   void run_in_lanes(const abi::ContactBatch& batch) const noexcept {
     plugin::for_each_contact_in_lanes<spring_slots>(
-        batch, [this](const auto& c, auto out, auto* history) __attribute__((always_inline)) { contact<options>(c, out, history); });
+        batch, [this](const auto& c, auto out, auto* history) __attribute__((always_inline)) { this->template contact<options>(c, out, history); });
   }
 
   double youngs_{};          // E* (Pa)

@@ -508,7 +508,7 @@ class Jkr final : public abi::ContactModel {
   template <unsigned options>
   void run_in_lanes(const abi::ContactBatch& batch) const noexcept {
     plugin::for_each_contact_in_lanes<lane_contact_slots>(batch,
-                                                          [this](const auto& c, auto out, auto* history) __attribute__((always_inline)) { contact<options>(c, out, history); });
+                                                          [this](const auto& c, auto out, auto* history) __attribute__((always_inline)) { this->template contact<options>(c, out, history); });
   }
 
   // delta_p (m) = lambda (delta_max - delta_0)+, with delta_0 = kappa_0 R*^(1/3) (0 without
