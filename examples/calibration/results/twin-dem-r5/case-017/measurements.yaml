@@ -1,0 +1,31 @@
+source: physical
+description: "twin case-017 of seed 8111: measurements with noise (sd = 0.08 x the spread over the box), each the mean of 5 repeats"
+records:
+  - experiment: repose-funnel
+    conditions: {outlet_height: 0.03, particles: 500}
+    observables:
+      repose_angle: {value: 57.94969689709021, sd: 1.1825443747246864, n: 5, unit: deg}
+      pile_height: {value: 0.024644837565559238, sd: 0.00039172215918939235, n: 5, unit: m}
+      pile_toe_radius: {value: 0.02082435468507677, sd: 0.00040773037966283527, n: 5, unit: m}
+      bulk_density: {value: 1327.679487221913, sd: 4.5731482733867, n: 5, unit: kg/m^3}
+  - experiment: repose-funnel
+    conditions: {outlet_height: 0.04, particles: 1000}
+    observables:
+      repose_angle: {value: 65.02012244092452, sd: 0.9885263756403119, n: 5, unit: deg}
+      pile_height: {value: 0.0336637537058868, sd: 0.000480000000000001, n: 5, unit: m}
+      pile_toe_radius: {value: 0.026051010544509166, sd: 0.000476420245161766, n: 5, unit: m}
+      bulk_density: {value: 1318.5125384129676, sd: 4.143858223907944, n: 5, unit: kg/m^3}
+  - experiment: rod-drop
+    conditions: {drop_height: 0.05}
+    observables:
+      insertion_depth: {value: 0.008050318048354243, sd: 0.00021698031088207198, n: 5, unit: m}
+      peak_deceleration: {value: 126.64019998580106, sd: 3.9043795551761566, n: 5, unit: m/s^2}
+  - experiment: rod-drop
+    conditions: {drop_height: 0.15}
+    observables:
+      insertion_depth: {value: 0.015863901061076133, sd: 0.0002514735838285978, n: 5, unit: m}
+      peak_deceleration: {value: 235.73735479301732, sd: 6.657811608014738, n: 5, unit: m/s^2}
+  - experiment: slope-friction
+    conditions: {}
+    observables:
+      sliding_angle: {value: 18.41773545466147, sd: 0.26734865225566223, n: 5, unit: deg}

@@ -1,0 +1,31 @@
+source: physical
+description: "twin case-019 of seed 8111: measurements with noise (sd = 0.08 x the spread over the box), each the mean of 5 repeats"
+records:
+  - experiment: repose-funnel
+    conditions: {outlet_height: 0.03, particles: 500}
+    observables:
+      repose_angle: {value: 35.83785320120571, sd: 1.1825443747246864, n: 5, unit: deg}
+      pile_height: {value: 0.017711949813731802, sd: 0.00039172215918939235, n: 5, unit: m}
+      pile_toe_radius: {value: 0.02594054235654001, sd: 0.00040773037966283527, n: 5, unit: m}
+      bulk_density: {value: 1376.536467877631, sd: 4.5731482733867, n: 5, unit: kg/m^3}
+  - experiment: repose-funnel
+    conditions: {outlet_height: 0.04, particles: 1000}
+    observables:
+      repose_angle: {value: 41.249637086022744, sd: 0.9885263756403119, n: 5, unit: deg}
+      pile_height: {value: 0.02262396331430554, sd: 0.000480000000000001, n: 5, unit: m}
+      pile_toe_radius: {value: 0.030742967285707374, sd: 0.000476420245161766, n: 5, unit: m}
+      bulk_density: {value: 1389.111305824676, sd: 4.143858223907944, n: 5, unit: kg/m^3}
+  - experiment: rod-drop
+    conditions: {drop_height: 0.05}
+    observables:
+      insertion_depth: {value: 0.010041886386554098, sd: 0.00021698031088207198, n: 5, unit: m}
+      peak_deceleration: {value: 175.0035573308479, sd: 3.9043795551761566, n: 5, unit: m/s^2}
+  - experiment: rod-drop
+    conditions: {drop_height: 0.15}
+    observables:
+      insertion_depth: {value: 0.01460455774275018, sd: 0.0002514735838285978, n: 5, unit: m}
+      peak_deceleration: {value: 340.4842027122453, sd: 6.657811608014738, n: 5, unit: m/s^2}
+  - experiment: slope-friction
+    conditions: {}
+    observables:
+      sliding_angle: {value: 24.986850185985723, sd: 0.26734865225566223, n: 5, unit: deg}
