@@ -210,8 +210,11 @@ TEST_SUITE("resume") {
     REQUIRE(count_status(before, "done") >= 6);
     REQUIRE(count_status(before, "done") < 34);
 
-    const Result r = calibrate({"run", tiny_campaign.string(), "--out", dir.string(), "--jobs", "2", "--resume"}, work / "resume.log");
+    // Resumed with two DEM threads a run: the observables, and so the report, do not change.
+    const Result r = calibrate({"run", tiny_campaign.string(), "--out", dir.string(), "--jobs", "1", "--threads", "2", "--resume"},
+                               work / "resume.log");
     REQUIRE_MESSAGE(r.status == 0, r.err);
+    CHECK(r.err.find("1 child process on this machine, 2 DEM threads each") != std::string::npos);
     const auto after = stored_runs(dir / "runs.sqlite");
     CHECK(after.size() == 34);
     CHECK(count_status(after, "done") == 34);

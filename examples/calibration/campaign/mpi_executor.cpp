@@ -101,7 +101,7 @@ void MpiSession::finish() {
   for (int r = 1; r < size_; ++r) send_text("", r, stop_tag);
 }
 
-int MpiSession::serve() {
+int MpiSession::serve(int threads) {
   for (;;) {
     MPI_Status status;
     MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
@@ -114,7 +114,7 @@ int MpiSession::serve() {
     const double start = now();
     std::string reply;
     try {
-      const std::string observables = run_in_process(experiment, decode_parameters(text.substr(c + 1)), seed, false);
+      const std::string observables = run_in_process(experiment, decode_parameters(text.substr(c + 1)), seed, false, threads);
       reply = fmt::format("{}\nok\n{}\n{}", job, now() - start, observables);
     } catch (const std::exception& e) {
       reply = fmt::format("{}\nfailed\n{}\n{}", job, now() - start, e.what());
@@ -136,7 +136,7 @@ MpiSession::MpiSession() {
 }
 MpiSession::~MpiSession() = default;
 void MpiSession::finish() {}
-int MpiSession::serve() { return 0; }
+int MpiSession::serve(int /*threads*/) { return 0; }
 std::unique_ptr<Executor> MpiSession::executor() { return nullptr; }
 
 #endif

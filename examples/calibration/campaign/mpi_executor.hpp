@@ -23,8 +23,9 @@ class MpiSession {
 
   [[nodiscard]] int ranks() const { return size_; }
   [[nodiscard]] bool worker() const { return rank_ > 0; }
-  // A worker's loop: run what rank 0 sends until it says stop. Returns the exit status.
-  int serve();
+  // A worker's loop: run what rank 0 sends, each on `threads` DEM threads, until it says stop.
+  // Returns the exit status.
+  int serve(int threads = 1);
   // Rank 0: the executor that hands runs to the other ranks.
   [[nodiscard]] std::unique_ptr<Executor> executor();
   // Rank 0: tells the workers to stop.

@@ -59,9 +59,10 @@ Settings decode_parameters(const std::string& text) {
   return out;
 }
 
-std::string run_in_process(const std::string& experiment, const Settings& parameters, std::uint64_t seed, bool progress) {
+std::string run_in_process(const std::string& experiment, const Settings& parameters, std::uint64_t seed, bool progress, int threads) {
   ex::RunOptions options;
   options.progress = progress;
+  options.threads = threads;
   const ex::ExperimentResult result = ex::run_experiment(experiment, to_set(parameters), seed, options);
   for (const auto& note : result.notes) std::fprintf(stderr, "note: %s\n", note.c_str());
   ex::ObservableFile file;
@@ -72,11 +73,14 @@ std::string run_in_process(const std::string& experiment, const Settings& parame
 
 // --- child processes ---
 
-ProcessExecutor::ProcessExecutor(int jobs, std::filesystem::path scratch) : jobs_(jobs < 1 ? 1 : jobs), scratch_(std::move(scratch)) {
+ProcessExecutor::ProcessExecutor(int jobs, std::filesystem::path scratch, int threads)
+    : jobs_(jobs < 1 ? 1 : jobs), threads_(threads < 1 ? 1 : threads), scratch_(std::move(scratch)) {
   std::filesystem::create_directories(scratch_);
 }
 
-std::string ProcessExecutor::describe() const { return fmt::format("{} child process{} on this machine", jobs_, jobs_ == 1 ? "" : "es"); }
+std::string ProcessExecutor::describe() const {
+  return fmt::format("{} child process{} on this machine, {} DEM thread{} each", jobs_, jobs_ == 1 ? "" : "es", threads_, threads_ == 1 ? "" : "s");
+}
 
 void ProcessExecutor::execute(const std::vector<RunRequest>& jobs, const JobEvents& events) {
   struct Child {
@@ -99,7 +103,7 @@ void ProcessExecutor::execute(const std::vector<RunRequest>& jobs, const JobEven
     const RunRequest& r = jobs[job];
     const auto out = scratch_ / fmt::format("{}-{}.yaml", r.scene_hash.substr(r.scene_hash.find(':') + 1), r.seed);
     std::vector<std::string> argv_text = {name, "run-one", "--experiment", r.experiment, "--seed", std::to_string(r.seed),
-                                          "--out", out.string()};
+                                          "--out", out.string(), "--threads", std::to_string(threads_)};
     for (const auto& [k, v] : r.parameters) {
       argv_text.emplace_back("--set");
       argv_text.push_back(k + "=" + v);

@@ -30,10 +30,10 @@ struct RunRequest {
 [[nodiscard]] std::string encode_parameters(const Settings& parameters);
 [[nodiscard]] Settings decode_parameters(const std::string& text);
 
-// Runs one request in this process (one DEM thread) and returns its observable file as YAML.
-// Throws what run_experiment throws.
+// Runs one request in this process on `threads` DEM threads and returns its observable file as
+// YAML (the same for any thread count). Throws what run_experiment throws.
 [[nodiscard]] std::string run_in_process(const std::string& experiment, const Settings& parameters, std::uint64_t seed,
-                                         bool progress);
+                                         bool progress, int threads = 1);
 
 // What an executor reports about one job.
 struct JobEvents {
@@ -53,17 +53,19 @@ class Executor {
   [[nodiscard]] virtual std::string describe() const = 0;
 };
 
-// Child processes: fork/exec of `tilth-calibrate run-one`, `jobs` at a time. A child dies with
-// its parent (PR_SET_PDEATHSIG), so a killed campaign leaves no orphan simulations.
+// Child processes: fork/exec of `tilth-calibrate run-one`, `jobs` at a time, each on `threads`
+// DEM threads. A child dies with its parent (PR_SET_PDEATHSIG), so a killed campaign leaves no
+// orphan simulations.
 class ProcessExecutor final : public Executor {
  public:
-  ProcessExecutor(int jobs, std::filesystem::path scratch);
+  ProcessExecutor(int jobs, std::filesystem::path scratch, int threads = 1);
   void execute(const std::vector<RunRequest>& jobs, const JobEvents& events) override;
   [[nodiscard]] int slots() const override { return jobs_; }
   [[nodiscard]] std::string describe() const override;
 
  private:
   int jobs_;
+  int threads_;
   std::filesystem::path scratch_;
 };
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// tilth-calibrate run [CAMPAIGN.yaml] --out DIR [--jobs N] [--resume] [--stop-after STAGE] [--full] [--quiet]
-// tilth-calibrate run-one --experiment NAME --seed S [--set key=value]... --out FILE
+// tilth-calibrate run [CAMPAIGN.yaml] --out DIR [--jobs N] [--threads T] [--resume] [--stop-after STAGE] [--full] [--quiet]
+// tilth-calibrate run-one --experiment NAME --seed S [--set key=value]... [--threads T] --out FILE
 //
 // `run` drives a whole campaign (campaign/driver.hpp); without a campaign file it runs the
 // embedded paper_small.yaml (--full: paper_full.yaml). Under mpirun with more than one rank,
@@ -44,30 +44,30 @@ int run_one(Arguments raw) {
                             {{"experiment", true, "repose-funnel, rod-drop or slope-friction (required)"},
                              {"seed", true, "random seed (default 1)"},
                              {"out", true, "observable file to write (required)"},
+                             {"threads", true, "DEM threads (default 1; the observables do not depend on it)"},
                              {"quiet", false, "no progress line"}});
   if (args.help_requested()) {
     fmt::print("usage: tilth-calibrate run-one --experiment NAME --seed S [--set key=value]... --out FILE\n{}", args.option_help());
     return 0;
   }
   const std::filesystem::path out = args.required("out");
-  const std::string text = campaign::run_in_process(args.required("experiment"), settings, args.seed("seed", 1), !args.flag("quiet"));
-  // Written beside and renamed: the file is either complete or absent.
-  const auto partial = out.string() + ".partial";
-  write_text_file(partial, text);
-  std::filesystem::rename(partial, out);
+  const std::string text = campaign::run_in_process(args.required("experiment"), settings, args.seed("seed", 1), !args.flag("quiet"),
+                                                    args.integer("threads", 1, 1, 4096));
+  write_text_file(out, text);  // complete or absent (a temporary renamed)
   return 0;
 }
 
 int run(Arguments raw) {
   const cli::Arguments args("run", raw,
                             {{"out", true, "output directory: report, figures, tables, the run store (required)"},
-                             {"jobs", true, "simulations at once on this machine (default: the number of cores)"},
+                             {"jobs", true, "simulations at once on this machine (default: the number of cores / --threads)"},
+                             {"threads", true, "DEM threads of each simulation, here or on each MPI rank (default 1; results do not depend on it)"},
                              {"resume", false, "continue a campaign in DIR (runs in flight when it stopped are redone)"},
                              {"stop-after", true, "screening, steepest, box-behnken or optimum"},
                              {"full", false, "without a campaign file: the paper's campaign at paper scale (paper_full.yaml)"},
                              {"quiet", false, "no progress display"}});
   if (args.help_requested()) {
-    fmt::print("usage: tilth-calibrate run [CAMPAIGN.yaml] --out DIR [--jobs N] [--resume]\n{}", args.option_help());
+    fmt::print("usage: tilth-calibrate run [CAMPAIGN.yaml] --out DIR [--jobs N] [--threads T] [--resume]\n{}", args.option_help());
     return 0;
   }
   if (args.positional().size() > 1) throw cli::UsageError("run: at most one campaign file");
@@ -79,8 +79,9 @@ int run(Arguments raw) {
       options.stop_after != "box-behnken" && options.stop_after != "optimum")
     throw cli::UsageError(fmt::format("run: --stop-after must be screening, steepest, box-behnken or optimum, not '{}'", options.stop_after));
 
+  const int threads = args.integer("threads", 1, 1, 4096);
   campaign::MpiSession mpi;
-  if (mpi.worker()) return mpi.serve();  // ranks > 0 run simulations until rank 0 is done
+  if (mpi.worker()) return mpi.serve(threads);  // ranks > 0 run simulations until rank 0 is done
 
   const auto store_file = out / "runs.sqlite";
   if (std::filesystem::exists(store_file) && !args.flag("resume"))
@@ -95,9 +96,10 @@ int run(Arguments raw) {
   const int interrupted = store.requeue_interrupted();
   campaign::ProgressDisplay display(args.flag("quiet"));
   if (interrupted > 0) display.message(fmt::format("{} run(s) were in flight when the campaign stopped; they are redone", interrupted));
-  const int jobs = args.integer("jobs", static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), 1, 4096);
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = args.integer("jobs", std::max(1, cores / threads), 1, 4096);
   std::unique_ptr<campaign::Executor> executor = mpi.ranks() > 1 ? mpi.executor()
-                                                                 : std::make_unique<campaign::ProcessExecutor>(jobs, out / "scratch");
+                                                                 : std::make_unique<campaign::ProcessExecutor>(jobs, out / "scratch", threads);
   display.message(fmt::format("campaign {} ({}): {}", c.name, file.string(), executor->describe()));
   campaign::Runner runner(store, *executor, display);
   const auto start = std::chrono::steady_clock::now();
