@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
 # The seed paper's calibration campaign at the paper's scale (24,000 spheres of 1.5 mm in the
-# funnel, the full rod-drop bed): `tilth-calibrate run --full`. Hours per funnel run on one
-# core: run it on a cluster (mpirun, see examples/calibration/README.md).
+# funnel, the full rod-drop bed): `tilth-calibrate run --full`. A funnel run takes about 35 min
+# on one core of the 2-core build machine (17 min on two threads, `--threads 2`), and the
+# campaign about 50 of them: about 14 h there; on a cluster, mpirun (examples/calibration/README.md).
 name: paper-full
 description: >-
   Seed paper campaign at paper scale (Plackett-Burman on A..G, steepest ascent, Box-Behnken,
