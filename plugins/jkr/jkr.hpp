@@ -282,14 +282,9 @@ inline double stable_root(double p, double q, double s, int* iterations) noexcep
 // see lanes.hpp).
 [[nodiscard, gnu::always_inline]] inline plugin::Lanes stable_root_in_lanes(plugin::Lanes p, plugin::Lanes q, plugin::Lanes start,
                                                                            plugin::LaneMask wanted) noexcept {
-  using plugin::Lanes, plugin::LaneMask, plugin::select, plugin::splat, plugin::magnitude;
+  using plugin::Lanes, plugin::LaneMask, plugin::select, plugin::splat, plugin::magnitude, plugin::any;
   constexpr double infinity = std::numeric_limits<double>::infinity();
   constexpr int usual_steps = 3;
-  auto any = [](LaneMask mask) __attribute__((always_inline)) {
-    bool found = false;
-    for (std::size_t l = 0; l < plugin::lane_count; ++l) found = found || mask[l] != 0;
-    return found;
-  };
   Lanes s = start;
   const Lanes guess_cubed = s * s * s;
   const LaneMask from_history = (s > 0.0) & (4.0 * guess_cubed > q) & (guess_cubed * s < infinity) & (guess_cubed * s <= 16.0 * (q * s + p));

@@ -21,7 +21,9 @@ namespace tilth::plugin {
 // explains. They have no branch on a contact's data: both outcomes are computed and `select`
 // takes one, computed as a branch would compute it, so the results are the same bit for bit
 // either way; the outcome not taken may be inf or NaN (a division by a zero length) and is
-// never selected. The epsd rolling spring and the bridge below are for one contact at a time.
+// never selected. Square roots and divisions that only sliding or fast-turning contacts select
+// are skipped when no lane needs them (`any`): a vector's divider is the kernels' bottleneck,
+// and settled contacts mostly stick. The epsd rolling spring and the bridge below are for one contact at a time.
 
 // Rotates a vector stored in a contact's history into the current tangent plane (normal to the
 // unit `n`), keeping its length: the tangential spring's delta_t, the rolling spring's torque.
@@ -34,9 +36,12 @@ template <class T>
   for (int k = 0; k < 3; ++k) v[k] -= along_n * n[k];
   const T new_length_sq = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
   const T change = (old_length_sq - new_length_sq) / new_length_sq;
-  const T near = 1.0 + 0.5 * change, far = square_root(old_length_sq / new_length_sq);
-  const T turned = select(magnitude(change) < 1e-6, near, far);
-  const T rescale = select((new_length_sq > 0.0) & (new_length_sq != old_length_sq), turned, splat<T>(1.0));
+  const auto rescaled = (new_length_sq > 0.0) & (new_length_sq != old_length_sq);
+  const auto near = magnitude(change) < 1e-6;
+  T rescale = select(rescaled, 1.0 + 0.5 * change, splat<T>(1.0));
+  // The square root and its division only where a lane turned far (rare: a contact's first
+  // steps, a fast spin).
+  if (any(rescaled && !near)) rescale = select(near, rescale, select(rescaled, square_root(old_length_sq / new_length_sq), splat<T>(1.0)));
   for (int k = 0; k < 3; ++k) v[k] *= rescale;
 }
 
@@ -58,13 +63,19 @@ struct TangentialSpring {
       f[k] = -stiffness * d[k] + damping_coefficient * v_t[k];
     }
     const T f_t_norm_sq = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
-    // Sliding: the force is scaled to the limit and the spring truncated to match it.
+    // Sliding: the force is scaled to the limit and the spring truncated to match it. The
+    // square root and the two divisions only when a lane slides.
     const auto sliding = f_t_norm_sq > limit * limit;
-    const T scale = select(sliding, limit / square_root(f_t_norm_sq), splat<T>(1.0));
-    const T compliance = select(stiffness > 0.0, 1.0 / stiffness, splat<T>(0.0));
+    if (any(sliding)) {
+      const T scale = select(sliding, limit / square_root(f_t_norm_sq), splat<T>(1.0));
+      const T compliance = select(stiffness > 0.0, 1.0 / stiffness, splat<T>(0.0));
+      for (int k = 0; k < 3; ++k) {
+        f[k] *= scale;
+        d[k] = select(sliding, -f[k] * compliance, d[k]);
+      }
+    }
     for (int k = 0; k < 3; ++k) {
-      f[k] *= scale;
-      delta_t[k] = select(sliding, -f[k] * compliance, d[k]);
+      delta_t[k] = d[k];
       force[k] += f[k];
     }
   }

@@ -4,7 +4,8 @@
 // runs on T = double (one contact) and on T = Lanes (four contacts, one in each lane of a SIMD
 // vector: the compiler's vector extensions, so two SSE2 operations each on any x86-64 and one
 // AVX2 operation where the batch loop is compiled for AVX2). Such a function has no branch on a
-// contact's data: both outcomes are computed and `select` picks one in each lane. Lane
+// contact's data: both outcomes are computed and `select` picks one in each lane (an outcome
+// that costs much and is seldom taken may be skipped when `any` says no lane takes it). Lane
 // operations are the IEEE operations of the scalar code, in the same order (tilth builds with
 // -ffp-contract=off: no fused multiply-adds), so the lanes give the same results bit for bit
 // as one contact at a time.
@@ -41,6 +42,15 @@ template <class T>
 // `a` where `condition` holds, else `b`; both are computed.
 [[nodiscard, gnu::always_inline]] inline double select(bool condition, double a, double b) noexcept { return condition ? a : b; }
 [[nodiscard, gnu::always_inline]] inline Lanes select(LaneMask condition, Lanes a, Lanes b) noexcept { return condition ? a : b; }
+
+// Whether `condition` holds in any lane: work that only some lanes would select can be skipped
+// when none does (the selected results are the same either way).
+[[nodiscard, gnu::always_inline]] inline bool any(bool condition) noexcept { return condition; }
+[[nodiscard, gnu::always_inline]] inline bool any(LaneMask condition) noexcept {
+  bool found = false;
+  for (std::size_t k = 0; k < lane_count; ++k) found = found || condition[k] != 0;
+  return found;
+}
 
 [[nodiscard, gnu::always_inline]] inline double square_root(double x) noexcept { return std::sqrt(x); }
 [[nodiscard, gnu::always_inline]] inline Lanes square_root(Lanes x) noexcept {
