@@ -21,9 +21,10 @@ namespace tilth::plugin {
 // explains. They have no branch on a contact's data: both outcomes are computed and `select`
 // takes one, computed as a branch would compute it, so the results are the same bit for bit
 // either way; the outcome not taken may be inf or NaN (a division by a zero length) and is
-// never selected. Square roots and divisions that only sliding or fast-turning contacts select
-// are skipped when no lane needs them (`any`): a vector's divider is the kernels' bottleneck,
-// and settled contacts mostly stick. The epsd rolling spring and the bridge below are for one contact at a time.
+// never selected. The tangent-plane rotation's square root and division, which only a
+// fast-turning contact selects, are skipped when no lane needs them (`any`): a branch that is
+// almost never taken (skipping the sliding limit's the same way, which many contacts take, was
+// slower for JKR: the branch guessed wrong). The epsd rolling spring and the bridge below are for one contact at a time.
 
 // Rotates a vector stored in a contact's history into the current tangent plane (normal to the
 // unit `n`), keeping its length: the tangential spring's delta_t, the rolling spring's torque.
@@ -63,19 +64,13 @@ struct TangentialSpring {
       f[k] = -stiffness * d[k] + damping_coefficient * v_t[k];
     }
     const T f_t_norm_sq = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
-    // Sliding: the force is scaled to the limit and the spring truncated to match it. The
-    // square root and the two divisions only when a lane slides.
+    // Sliding: the force is scaled to the limit and the spring truncated to match it.
     const auto sliding = f_t_norm_sq > limit * limit;
-    if (any(sliding)) {
-      const T scale = select(sliding, limit / square_root(f_t_norm_sq), splat<T>(1.0));
-      const T compliance = select(stiffness > 0.0, 1.0 / stiffness, splat<T>(0.0));
-      for (int k = 0; k < 3; ++k) {
-        f[k] *= scale;
-        d[k] = select(sliding, -f[k] * compliance, d[k]);
-      }
-    }
+    const T scale = select(sliding, limit / square_root(f_t_norm_sq), splat<T>(1.0));
+    const T compliance = select(stiffness > 0.0, 1.0 / stiffness, splat<T>(0.0));
     for (int k = 0; k < 3; ++k) {
-      delta_t[k] = d[k];
+      f[k] *= scale;
+      delta_t[k] = select(sliding, -f[k] * compliance, d[k]);
       force[k] += f[k];
     }
   }
