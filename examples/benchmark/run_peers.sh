@@ -27,6 +27,8 @@ while [ $# -gt 0 ]; do
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
+# Absolute: each run changes into its own folder.
+[ -d "$build" ] && build=$(cd "$build" && pwd)
 bench="$build/examples/benchmark/settle_benchmark"
 [ -x "$bench" ] || { echo "build tilth first (missing $bench)" >&2; exit 1; }
 
