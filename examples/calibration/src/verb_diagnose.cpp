@@ -54,18 +54,20 @@ struct SimulatorSession {
   fs::path suite_file;
 };
 
+// `seed_noise`: the stand-in's seed-to-seed noise as a multiple of its own (analytic only).
 SimulatorSession open_simulator(const std::string& kind, const std::optional<std::string>& suite_file, const fs::path& store_directory,
-                                int jobs, bool quiet) {
+                                int jobs, bool quiet, double seed_noise = 1.0) {
   SimulatorSession s;
   s.kind = kind;
   if (kind == "analytic") {
     if (suite_file) throw cli::UsageError("--suite applies to --simulator dem");
-    s.simulator = std::make_unique<dx::StandInSimulator>(1.0);
+    s.simulator = std::make_unique<dx::StandInSimulator>(seed_noise);
     s.suite.runs_per_dimension = 10;
     s.suite.min_runs = 20;
     return s;
   }
   if (kind != "dem") throw cli::UsageError(fmt::format("--simulator must be dem or analytic, not '{}'", kind));
+  if (seed_noise != 1.0) throw cli::UsageError("--seed-noise applies to --simulator analytic (a DEM run's noise is its own)");
   fs::create_directories(store_directory);
   s.suite_file = suite_file ? fs::path(*suite_file) : campaign::write_embedded_suite(store_directory / "suite");
   s.suite = campaign::load_diagnosis_suite(s.suite_file);
@@ -110,7 +112,15 @@ std::vector<cli::OptionSpec> simulator_options() {
           {"min-runs", true, "fewest design runs per model (default: the suite's)"},
           {"bootstrap", true, "bootstrap replicates of the measurement noise (default 200)"},
           {"candidates", true, "comma-separated effects to consider (default: the whole catalog)"},
+          {"seed-noise", true, "analytic only: the stand-in's seed-to-seed noise as a multiple of its own (default 1)"},
           {"quiet", false, "no progress lines"}};
+}
+
+// --seed-noise (default 1), refused below 0.
+double seed_noise_option(const cli::Arguments& args) {
+  const double scale = args.number("seed-noise", 1.0);
+  if (!(scale >= 0.0)) throw cli::UsageError("--seed-noise must be >= 0");
+  return scale;
 }
 
 int default_jobs() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
@@ -254,6 +264,7 @@ dx::TwinAnswer answer_from_json(const json::Value& x) {
 struct TwinSetup {
   std::string simulator;
   std::string suite;  // path, for dem
+  double seed_noise = 1.0;  // the stand-in's noise multiple, for analytic
 };
 
 TwinSetup read_setup(const fs::path& directory) {
@@ -265,7 +276,8 @@ TwinSetup read_setup(const fs::path& directory) {
   std::string suite = root.find("suite") ? root.at("suite").as_string("suite") : "";
   // A suite inside the twin folder is stored relative to it, so the folder can move (a clone).
   if (!suite.empty() && fs::path(suite).is_relative()) suite = (directory / suite).string();
-  return {root.at("simulator").as_string("simulator"), suite};
+  const double seed_noise = root.find("seed_noise") ? root.at("seed_noise").as_number("seed_noise") : 1.0;
+  return {root.at("simulator").as_string("simulator"), suite, seed_noise};
 }
 
 int twin_generate(std::span<const std::string> raw) {
@@ -277,14 +289,15 @@ int twin_generate(std::span<const std::string> raw) {
   spec.push_back({"repeats", true, "repeats of each truth averaged into a measurement, as a laboratory repeats a test (default 1)"});
   const cli::Arguments args("twin generate", raw, spec);
   if (args.help_requested()) {
-    fmt::print("usage: tilth-calibrate twin generate --cases N --seed S --out DIR [--repeats R] [--simulator dem|analytic] [--suite FILE] [--jobs N]\n{}",
+    fmt::print("usage: tilth-calibrate twin generate --cases N --seed S --out DIR [--repeats R] [--simulator dem|analytic [--seed-noise X]] [--suite FILE] [--jobs N]\n{}",
                args.option_help());
     return 0;
   }
   const fs::path out = args.required("out");
   fs::create_directories(out);
+  const double seed_noise = seed_noise_option(args);
   SimulatorSession session = open_simulator(args.value("simulator").value_or("dem"), args.value("suite"), out, args.integer("jobs", default_jobs(), 1, 4096),
-                                            args.flag("quiet"));
+                                            args.flag("quiet"), seed_noise);
   dx::TwinOptions options;
   options.cases = args.integer("cases", 20, 1, 100000);
   options.seed = args.seed("seed", 1);
@@ -324,6 +337,15 @@ int twin_generate(std::span<const std::string> raw) {
   const auto ids = session.simulator->observables();
   for (std::size_t k = 0; k < ids.size(); ++k) noise.set(ids[k].label(), json::Value(sd[k]));
   setup.set("measurement_sd", noise);
+  if (const auto* stand_in = dynamic_cast<const dx::StandInSimulator*>(session.simulator.get())) {
+    // Known exactly for the stand-in (a DEM run's is measured from replicates): with the
+    // spread over the box (measurement_sd / noise_fraction) it says how noisy its runs are.
+    setup.set("seed_noise", json::Value(seed_noise));
+    json::Value run_noise = json::Value::object();
+    const auto run_sd = stand_in->seed_noise_sd();
+    for (std::size_t k = 0; k < ids.size(); ++k) run_noise.set(ids[k].label(), json::Value(run_sd[k]));
+    setup.set("seed_noise_sd", run_noise);
+  }
   json::write_file(out / "twin.json", setup);
   fmt::print("wrote {} twin cases under {} (answers sealed in {})\n", cases.size(), out.string(), (out / "sealed" / "answers.json").string());
   print_run_counts(session);
@@ -354,9 +376,10 @@ int twin_diagnose(std::span<const std::string> raw) {
   if (args.positional().size() != 1) throw cli::UsageError("twin diagnose: give the twin folder");
   const fs::path directory = args.positional()[0];
   const TwinSetup setup = read_setup(directory);
-  if (args.has("simulator") || args.has("suite")) throw cli::UsageError("twin diagnose: the simulator is the one twin generate used (twin.json)");
+  if (args.has("simulator") || args.has("suite") || args.has("seed-noise"))
+    throw cli::UsageError("twin diagnose: the simulator is the one twin generate used (twin.json)");
   SimulatorSession session = open_simulator(setup.simulator, setup.suite.empty() ? std::nullopt : std::optional<std::string>(setup.suite), directory,
-                                            args.integer("jobs", default_jobs(), 1, 4096), args.flag("quiet"));
+                                            args.integer("jobs", default_jobs(), 1, 4096), args.flag("quiet"), setup.seed_noise);
   const dx::DiagnosisOptions options = diagnosis_options(args, session);
   dx::EmulatorSet emulators(*session.simulator, options);
   const auto ids = session.simulator->observables();
@@ -552,7 +575,7 @@ int diagnose(Arguments raw) {
   const fs::path out = args.required("out");
   fs::create_directories(out);
   SimulatorSession session = open_simulator(args.value("simulator").value_or("dem"), args.value("suite"), out, args.integer("jobs", default_jobs(), 1, 4096),
-                                            args.flag("quiet"));
+                                            args.flag("quiet"), seed_noise_option(args));
   std::vector<std::string> notes;
   const auto only = args.value("only") ? cli::split_list(*args.value("only")) : std::vector<std::string>{};
   const auto measurements = read_measurements(args.positional()[0], session.simulator->observables(), assumed_sd, only, notes);
