@@ -45,7 +45,9 @@ set_tests_properties(calibration.resume calibration.mpi PROPERTIES FIXTURES_REQU
 # The gap diagnosis on the analytic stand-in (minutes), and a small twin suite through the
 # command line: generate, diagnose (with the repose-angle-only ablation), score.
 add_test(NAME calibration.diagnosis COMMAND tilth_calibration_tests --test-suite=diagnosis --no-version)
-set_tests_properties(calibration.diagnosis PROPERTIES LABELS "calibration;diagnosis" TIMEOUT 900)
+# About 400 s alone on a 2-core machine; beside the other long tests and another job it
+# took more than 900 s once: the limit guards against a hang, not against a busy machine.
+set_tests_properties(calibration.diagnosis PROPERTIES LABELS "calibration;diagnosis" TIMEOUT 1800)
 add_test(NAME calibration.twin_suite
   COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:tilth-calibrate> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/twin-suite
           -P ${CMAKE_CURRENT_SOURCE_DIR}/twin_suite.cmake)
