@@ -218,7 +218,7 @@ dx::RunOutputs DemSimulator::simulate(const dx::ModelSpec& model, const Eigen::M
     for (Eigen::Index j = 0; j < points.cols(); ++j) point[static_cast<std::size_t>(j)] = points(i, j);
     for (const auto& group : suite_.groups) {
       RunRequest r;
-      r.label = fmt::format("{} #{} {}{}", model.name(), i + 1, group.experiment, group.conditions.empty() ? "" : "[" + group.condition_text() + "]");
+      r.label = fmt::format("{} #{} {}{}", model.name(), i + 1, group.experiment, group.conditions.empty() ? std::string() : fmt::format("[{}]", group.condition_text()));
       r.experiment = group.experiment;
       r.parameters = settings_of(model, point, group);
       r.seed = seed + static_cast<std::uint64_t>(i);
