@@ -33,6 +33,10 @@ target_include_directories(tilth_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(tilth_core PUBLIC cxx_std_20)
 target_link_libraries(tilth_core PUBLIC Tilth::plugin_api Eigen3::Eigen PRIVATE fmt::fmt yaml-cpp OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
+# Eigen aligns its fixed-size types by the instruction set it is compiled for; one alignment
+# for the library and everything built against it keeps the classes' layout the same when a
+# user builds with -mavx2 or -march=native (tilth/types.hpp checks it).
+target_compile_definitions(tilth_core PUBLIC EIGEN_MAX_STATIC_ALIGN_BYTES=16)
 tilth_set_warnings(tilth_core)
 
 # The command-line program.

@@ -69,3 +69,26 @@ run_step("run the embedding example" ${CMAKE_COMMAND} -E env TILTH_PLUGIN_PATH=
 if(NOT step_output MATCHES "mean draft force")
   message(FATAL_ERROR "the embedding example printed no draft force:\n${step_output}")
 endif()
+
+# A user who builds with -mavx2, where Eigen would align its fixed-size types to 32 bytes
+# instead of 16, must get the library's layout of its classes (tilth/types.hpp, the
+# Tilth::core target's EIGEN_MAX_STATIC_ALIGN_BYTES): the same draft force, digit for digit.
+cmake_host_system_information(RESULT platform QUERY OS_PLATFORM)
+set(cpu_flags "")
+if(EXISTS /proc/cpuinfo)
+  file(READ /proc/cpuinfo cpu_flags)
+endif()
+if(platform MATCHES "x86_64|AMD64" AND cpu_flags MATCHES "avx2")
+  string(REGEX MATCH "mean draft force[^\n]*" default_draft "${step_output}")
+  run_step("configure embedding with -mavx2" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/embedding -B ${WORK_DIR}/embedding_avx2
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-mavx2)
+  run_step("build embedding with -mavx2" ${CMAKE_COMMAND} --build ${WORK_DIR}/embedding_avx2 -j2)
+  run_step("run the embedding example built with -mavx2" ${CMAKE_COMMAND} -E env TILTH_PLUGIN_PATH=
+    ${WORK_DIR}/embedding_avx2/soil_bin_draft --particles 150 --settle 0.05 --drag 0.01)
+  string(REGEX MATCH "mean draft force[^\n]*" avx2_draft "${step_output}")
+  if(NOT avx2_draft STREQUAL default_draft)
+    message(FATAL_ERROR "built with -mavx2 the embedding example printed \"${avx2_draft}\", built without \"${default_draft}\"")
+  endif()
+else()
+  message(STATUS "no AVX2 here: the -mavx2 build of the embedding example is not tried")
+endif()
