@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tilth_calibrate/design.hpp"
 #include "tilth_calibrate/diagnosis.hpp"
 #include "tilth_calibrate/errors.hpp"
 #include "tilth_calibrate/random.hpp"
@@ -331,6 +332,45 @@ TEST_SUITE("diagnosis") {
     Eigen::VectorXd low(2);
     low << 0.5, 0.2;
     CHECK(rough.predict(low).mean(1) == doctest::Approx(LimitedRig::angle(0.5, 0.2)).epsilon(0.03));
+  }
+
+  TEST_CASE("an emulator of a response rougher than its runs resolve adds its leave-one-out error to its variance") {
+    // A plane with a bump a fifth of the box wide, 20 runs in 2-D plus 4 repeats (as the
+    // diagnosis's designs are): the repeats pin the nugget near the tiny seed noise and the
+    // Gaussian process is overconfident between the runs. Leave-one-out sees the error only
+    // where runs sample the bump, so over six designs it corrects a part, never too much.
+    // (GaussianProcessLeaveOneOut::excess_variance itself is checked in gaussian_process.)
+    const auto response = [](double a, double b) { return 2.0 * a + b + std::exp(-(std::pow(a - 0.7, 2) + std::pow(b - 0.3, 2)) / 0.03); };
+    double error2 = 0.0, variance = 0.0, latent = 0.0;  // over the designs and fresh points
+    int floored = 0;
+    for (std::uint64_t design_seed = 51; design_seed < 57; ++design_seed) {
+      const Eigen::MatrixXd design = (latin_hypercube(2, 20, design_seed).coded.array() + 1.0) * 0.5;
+      Eigen::MatrixXd unit(24, 2);
+      unit.topRows(20) = design;
+      unit.bottomRows(4) = design.topRows(4);
+      RunOutputs outputs(unit.rows(), 1);
+      SeededRandom random(design_seed);
+      for (Eigen::Index i = 0; i < unit.rows(); ++i) outputs.value(i, 0) = response(unit(i, 0), unit(i, 1)) + 0.01 * random.standard_normal();
+      ModelEmulator emulator(ModelSpec{}, {{"a", 0.0, 1.0, "1"}, {"b", 0.0, 1.0, "1"}}, {{"rig", "", "y", "1"}});
+      emulator.fit(unit, outputs, 53);
+      const double approximation = emulator.approximation_variance(0);
+      floored += approximation > 0.0 ? 1 : 0;
+      SeededRandom fresh(54);
+      for (int i = 0; i < 400; ++i) {
+        Eigen::VectorXd u(2);
+        u << fresh.uniform(), fresh.uniform();
+        const auto p = emulator.predict(u);
+        error2 += std::pow(p.mean(0) - response(u(0), u(1)), 2);
+        variance += p.variance(0);
+        latent += p.variance(0) - approximation;
+      }
+    }
+    MESSAGE("mean squared error over mean variance: " << error2 / latent << " latent only, " << error2 / variance
+                                                      << " with the approximation variance; floored in " << floored << " of 6");
+    CHECK(floored >= 1);
+    CHECK(error2 / latent > 1.5);                         // the latent variance alone is too small
+    CHECK(error2 / variance < 0.97 * (error2 / latent));  // every prediction carries the floor
+    CHECK(error2 / variance > 1.0);                       // which does not overcorrect
   }
 
   TEST_CASE("censored measurements: a bound the baseline cannot reach names the effect; one it exceeds costs nothing") {

@@ -204,6 +204,42 @@ TEST_SUITE("gaussian_process") {
     CHECK(gf.log_marginal_likelihood() <= gp.log_marginal_likelihood() + 1e-9);
   }
 
+  TEST_CASE("leave-one-out's excess variance: near zero for a fit that matches, the missing error for one too smooth") {
+    // Well specified: a smooth response with noise, hyperparameters by maximum likelihood.
+    const double noise_sd = 0.1;
+    const auto smooth = [](const auto& p) { return std::sin(3.0 * p(0)) + p(1) * p(1); };
+    const Eigen::MatrixXd x = (unit_lhs(2, 100, 21).array() * 2.0 - 1.0).matrix();
+    SeededRandom random(22);
+    Eigen::VectorXd y = apply(x, smooth);
+    for (Eigen::Index i = 0; i < y.size(); ++i) y(i) += noise_sd * normal(random);
+    const double matched = GaussianProcess(x, y).leave_one_out().excess_variance();
+    MESSAGE("excess variance, matched fit: " << matched << " (noise variance " << noise_sd * noise_sd << ")");
+    CHECK(matched >= 0.0);
+    CHECK(matched < 0.3 * noise_sd * noise_sd);
+
+    // Too smooth: length scales fixed at twice the box on a response that turns within a
+    // tenth of it, no nugget. Its error bars miss most of its error; the excess is that error.
+    const auto rough = [](const auto& p) { return std::sin(9.0 * p(0)) * std::cos(7.0 * p(1)); };
+    const Eigen::MatrixXd xr = unit_lhs(2, 40, 41);
+    const Eigen::VectorXd yr = apply(xr, rough);
+    GaussianProcessOptions stiff;
+    stiff.hyperparameters = GaussianProcessHyperparameters{{2.0, 2.0}, 0.05, 1e-6};
+    const GaussianProcess gp(xr, yr, stiff);
+    const double excess = gp.leave_one_out().excess_variance();
+    const Eigen::MatrixXd fresh = uniform_points(2, 400, 43);
+    const GaussianProcessBatchPrediction p = gp.predict(fresh);
+    double error2 = 0.0, variance = 0.0;
+    for (Eigen::Index i = 0; i < fresh.rows(); ++i) {
+      const double e = p.mean(i) - rough(fresh.row(i));
+      error2 += e * e / 400.0;
+      variance += (p.variance(i) + p.noise_variance) / 400.0;
+    }
+    MESSAGE("too smooth: fresh mean squared error " << error2 << ", mean predictive variance " << variance << ", LOO excess " << excess);
+    CHECK(error2 > 3.0 * variance);  // the case is one where the error bars fail
+    CHECK(excess > 0.5 * (error2 - variance));
+    CHECK(excess < 2.0 * (error2 - variance));
+  }
+
   TEST_CASE("ARD: an input that does not matter gets a much longer length scale") {
     const auto f = [](const auto& p) { return std::sin(3.0 * p(0)) + std::cos(2.0 * p(2)); };  // input 2 is inert
     const Eigen::MatrixXd x = (unit_lhs(3, 40, 31).array() * 2.0 - 1.0).matrix();

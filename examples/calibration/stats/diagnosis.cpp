@@ -122,48 +122,59 @@ ModelEmulator::ModelEmulator(ModelSpec model, std::vector<Parameter> parameters,
 void ModelEmulator::fit(const Eigen::MatrixXd& unit_points, const RunOutputs& outputs, std::uint64_t seed) {
   unit_points_ = unit_points;
   processes_.assign(observables_.size(), GaussianProcess());
+  approximation_variance_.assign(observables_.size(), 0.0);
   for (std::size_t k = 0; k < observables_.size(); ++k) {
-    const auto column = static_cast<Eigen::Index>(k);
-    std::vector<Eigen::Index> rows;
-    for (Eigen::Index i = 0; i < outputs.rows(); ++i)
-      if (std::isfinite(outputs.value(i, column))) rows.push_back(i);
-    if (rows.size() < 3)
-      throw InputError(fmt::format("{}: only {} of {} runs measured {}; too few to emulate it", model_.name(), rows.size(), outputs.rows(),
-                                   observables_[k].label()));
-    const auto n = static_cast<Eigen::Index>(rows.size());
-    Eigen::MatrixXd x(n, unit_points.cols());
-    Eigen::VectorXd y(n);
-    std::vector<Eigen::Index> censored, exact;  // positions in x
-    for (Eigen::Index r = 0; r < n; ++r) {
-      const Eigen::Index i = rows[static_cast<std::size_t>(r)];
-      x.row(r) = unit_points.row(i);
-      y(r) = outputs.value(i, column);
-      (outputs.lower_bound(i, column) ? censored : exact).push_back(r);
+    fit_observable(k, outputs, seed + 7919 * k);
+    // The latent variance of a Gaussian process holds only what its kernel can explain; a
+    // response rougher than the kernel (or a misfitting mean) leaves an error that does not
+    // shrink with the runs' seed noise, and where that noise is small it would pass for an
+    // effect. Leave-one-out measures it on the training runs.
+    approximation_variance_[k] = processes_[k].leave_one_out().excess_variance();
+  }
+}
+
+void ModelEmulator::fit_observable(std::size_t k, const RunOutputs& outputs, std::uint64_t seed) {
+  const auto column = static_cast<Eigen::Index>(k);
+  std::vector<Eigen::Index> rows;
+  for (Eigen::Index i = 0; i < outputs.rows(); ++i)
+    if (std::isfinite(outputs.value(i, column))) rows.push_back(i);
+  if (rows.size() < 3)
+    throw InputError(fmt::format("{}: only {} of {} runs measured {}; too few to emulate it", model_.name(), rows.size(), outputs.rows(),
+                                 observables_[k].label()));
+  const auto n = static_cast<Eigen::Index>(rows.size());
+  Eigen::MatrixXd x(n, unit_points_.cols());
+  Eigen::VectorXd y(n);
+  std::vector<Eigen::Index> censored, exact;  // positions in x
+  for (Eigen::Index r = 0; r < n; ++r) {
+    const Eigen::Index i = rows[static_cast<std::size_t>(r)];
+    x.row(r) = unit_points_.row(i);
+    y(r) = outputs.value(i, column);
+    (outputs.lower_bound(i, column) ? censored : exact).push_back(r);
+  }
+  GaussianProcessOptions options;
+  options.seed = seed;
+  options.mean = GaussianProcessMean::linear;  // effects and parameters act mostly monotonically
+  GaussianProcess& process = processes_[k];
+  if (censored.empty() || exact.size() < 3) {
+    process.fit(x, y, options);  // nothing censored, or too little besides: bounds as values
+    return;
+  }
+  // Censored runs: start from the uncensored ones' surface, replace each bound by its
+  // conditional mean above the bound, refit on all, and repeat (a few rounds settle it).
+  Eigen::MatrixXd x_exact(static_cast<Eigen::Index>(exact.size()), x.cols());
+  Eigen::VectorXd y_exact(x_exact.rows());
+  for (std::size_t r = 0; r < exact.size(); ++r) {
+    x_exact.row(static_cast<Eigen::Index>(r)) = x.row(exact[r]);
+    y_exact(static_cast<Eigen::Index>(r)) = y(exact[r]);
+  }
+  process.fit(x_exact, y_exact, options);
+  const Eigen::VectorXd bounds = y;
+  for (int round = 0; round < 3; ++round) {
+    for (const Eigen::Index r : censored) {
+      const auto p = process.predict(Eigen::VectorXd(x.row(r).transpose()));
+      y(r) = mean_above(bounds(r), p.mean, p.predictive_variance());
     }
-    GaussianProcessOptions options;
-    options.seed = seed + 7919 * k;
-    options.mean = GaussianProcessMean::linear;  // effects and parameters act mostly monotonically
-    if (censored.empty() || exact.size() < 3) {
-      processes_[k].fit(x, y, options);  // nothing censored, or too little besides: bounds as values
-      continue;
-    }
-    // Censored runs: start from the uncensored ones' surface, replace each bound by its
-    // conditional mean above the bound, refit on all, and repeat (a few rounds settle it).
-    Eigen::MatrixXd x_exact(static_cast<Eigen::Index>(exact.size()), x.cols());
-    Eigen::VectorXd y_exact(x_exact.rows());
-    for (std::size_t r = 0; r < exact.size(); ++r) {
-      x_exact.row(static_cast<Eigen::Index>(r)) = x.row(exact[r]);
-      y_exact(static_cast<Eigen::Index>(r)) = y(exact[r]);
-    }
-    processes_[k].fit(x_exact, y_exact, options);
-    const Eigen::VectorXd bounds = y;
-    for (int round = 0; round < 3; ++round) {
-      for (const Eigen::Index r : censored) {
-        const auto p = processes_[k].predict(Eigen::VectorXd(x.row(r).transpose()));
-        y(r) = mean_above(bounds(r), p.mean, p.predictive_variance());
-      }
-      processes_[k].fit(x, y, options);
-    }
+    process.fit(x, y, options);
   }
 }
 
@@ -182,9 +193,10 @@ void ModelEmulator::predict_columns(const Eigen::VectorXd& unit_point, const std
   variance.resize(n);
   noise.resize(n);
   for (Eigen::Index c = 0; c < n; ++c) {
-    const auto p = processes_[static_cast<std::size_t>(columns[static_cast<std::size_t>(c)])].predict(unit_point);
+    const auto k = static_cast<std::size_t>(columns[static_cast<std::size_t>(c)]);
+    const auto p = processes_[k].predict(unit_point);
     mean(c) = p.mean;
-    variance(c) = std::max(0.0, p.variance);
+    variance(c) = std::max(0.0, p.variance) + approximation_variance_[k];
     noise(c) = std::max(0.0, p.noise_variance);
   }
 }

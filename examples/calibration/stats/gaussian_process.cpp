@@ -523,6 +523,12 @@ GaussianProcessLeaveOneOut GaussianProcess::leave_one_out() const {
   return out;
 }
 
+double GaussianProcessLeaveOneOut::excess_variance() const {
+  if (mean.size() == 0) return 0.0;
+  const Eigen::ArrayXd squared_residuals = standardised_residuals.array().square() * predictive_variance.array();
+  return std::max(0.0, (squared_residuals - predictive_variance.array()).mean());
+}
+
 json::Value GaussianProcess::to_json() const {
   if (!fitted()) throw InputError("Gaussian process: not fitted");
   json::Value doc = json::Value::object();

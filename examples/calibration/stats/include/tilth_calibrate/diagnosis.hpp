@@ -143,7 +143,7 @@ class ModelEmulator {
   void fit(const Eigen::MatrixXd& unit_points, const RunOutputs& outputs, std::uint64_t seed);
   struct Prediction {
     Eigen::VectorXd mean;      // per observable
-    Eigen::VectorXd variance;  // the emulator's own (latent) variance v_k
+    Eigen::VectorXd variance;  // the emulator's own variance v_k: latent, plus its approximation variance
     Eigen::VectorXd noise;     // the simulator's seed-to-seed variance of one run, tau_k^2
   };
   [[nodiscard]] Prediction predict(const Eigen::VectorXd& unit_point) const;
@@ -156,13 +156,22 @@ class ModelEmulator {
   [[nodiscard]] int runs() const { return static_cast<int>(unit_points_.rows()); }
   // Standardised leave-one-out residuals of observable k (closed form), for emulator checks.
   [[nodiscard]] Eigen::VectorXd leave_one_out_residuals(int observable) const;
+  // The variance of observable k's emulator error that its Gaussian process's latent variance
+  // leaves out, from leave-one-out (GaussianProcessLeaveOneOut::excess_variance); part of
+  // every predicted variance.
+  [[nodiscard]] double approximation_variance(int observable) const {
+    return approximation_variance_.at(static_cast<std::size_t>(observable));
+  }
 
  private:
+  void fit_observable(std::size_t k, const RunOutputs& outputs, std::uint64_t seed);
+
   ModelSpec model_;
   std::vector<Parameter> parameters_;
   std::vector<ObservableId> observables_;
   Eigen::MatrixXd unit_points_;
   std::vector<GaussianProcess> processes_;
+  std::vector<double> approximation_variance_;  // [observable], output units squared
 };
 
 struct DiagnosisOptions {

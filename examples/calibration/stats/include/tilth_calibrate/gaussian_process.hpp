@@ -94,6 +94,10 @@ struct GaussianProcessLeaveOneOut {
   Eigen::VectorXd predictive_variance;     // variance of y_i: variance + noise
   Eigen::VectorXd standardised_residuals;  // (y_i - mean_i) / sqrt(predictive_variance_i)
   double noise_variance = 0.0;
+  // Mean over the runs of (y_i - mean_i)^2 - predictive_variance_i, or 0 when negative: the
+  // variance of the emulator's error that its own predictive variance leaves out (a response
+  // rougher than the kernel, a trend it cannot follow); in output units squared.
+  [[nodiscard]] double excess_variance() const;
 };
 
 struct GaussianProcessFitInfo {
