@@ -24,7 +24,8 @@ namespace tilth::plugin {
 // never selected. The tangent-plane rotation's square root and division, which only a
 // fast-turning contact selects, are skipped when no lane needs them (`any`): a branch that is
 // almost never taken (skipping the sliding limit's the same way, which many contacts take, was
-// slower for JKR: the branch guessed wrong). The epsd rolling spring and the bridge below are for one contact at a time.
+// slower for JKR: the branch guessed wrong). The epsd rolling spring and the bridge below are
+// for one contact at a time.
 
 // Rotates a vector stored in a contact's history into the current tangent plane (normal to the
 // unit `n`), keeping its length: the tangential spring's delta_t, the rolling spring's torque.
