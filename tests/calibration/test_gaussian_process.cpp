@@ -51,6 +51,21 @@ Eigen::VectorXd apply(const Eigen::MatrixXd& x, F f) {
   return y;
 }
 
+// 100 runs of a smooth response on [-1, 1]^2 with noise of sd 0.1, drawn from `random` (which
+// the caller may go on drawing from).
+constexpr double smooth_noise_sd = 0.1;
+double smooth_response(const Eigen::RowVectorXd& p) { return std::sin(3.0 * p(0)) + p(1) * p(1); }
+struct Runs {
+  Eigen::MatrixXd x;
+  Eigen::VectorXd y;
+};
+Runs noisy_smooth_runs(SeededRandom& random) {
+  Runs runs{(unit_lhs(2, 100, 21).array() * 2.0 - 1.0).matrix(), {}};
+  runs.y = apply(runs.x, smooth_response);
+  for (Eigen::Index i = 0; i < runs.y.size(); ++i) runs.y(i) += smooth_noise_sd * normal(random);
+  return runs;
+}
+
 double rmse(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return std::sqrt((a - b).squaredNorm() / static_cast<double>(a.size()));
 }
@@ -162,12 +177,10 @@ TEST_SUITE("gaussian_process") {
   }
 
   TEST_CASE("noisy runs: the noise sd is estimated and 95% intervals cover fresh runs") {
-    const double noise_sd = 0.1;
-    const auto f = [](const auto& p) { return std::sin(3.0 * p(0)) + p(1) * p(1); };
-    const Eigen::MatrixXd x = (unit_lhs(2, 100, 21).array() * 2.0 - 1.0).matrix();  // [-1, 1]^2
+    const double noise_sd = smooth_noise_sd;
+    const auto f = smooth_response;
     SeededRandom random(22);
-    Eigen::VectorXd y = apply(x, f);
-    for (Eigen::Index i = 0; i < y.size(); ++i) y(i) += noise_sd * normal(random);
+    const auto [x, y] = noisy_smooth_runs(random);
     const GaussianProcess gp(x, y);
     const double estimated = std::sqrt(gp.hyperparameters().noise_variance);
 
@@ -206,16 +219,12 @@ TEST_SUITE("gaussian_process") {
 
   TEST_CASE("leave-one-out's excess variance: near zero for a fit that matches, the missing error for one too smooth") {
     // Well specified: a smooth response with noise, hyperparameters by maximum likelihood.
-    const double noise_sd = 0.1;
-    const auto smooth = [](const auto& p) { return std::sin(3.0 * p(0)) + p(1) * p(1); };
-    const Eigen::MatrixXd x = (unit_lhs(2, 100, 21).array() * 2.0 - 1.0).matrix();
     SeededRandom random(22);
-    Eigen::VectorXd y = apply(x, smooth);
-    for (Eigen::Index i = 0; i < y.size(); ++i) y(i) += noise_sd * normal(random);
+    const auto [x, y] = noisy_smooth_runs(random);
     const double matched = GaussianProcess(x, y).leave_one_out().excess_variance();
-    MESSAGE("excess variance, matched fit: " << matched << " (noise variance " << noise_sd * noise_sd << ")");
+    MESSAGE("excess variance, matched fit: " << matched << " (noise variance " << smooth_noise_sd * smooth_noise_sd << ")");
     CHECK(matched >= 0.0);
-    CHECK(matched < 0.3 * noise_sd * noise_sd);
+    CHECK(matched < 0.3 * smooth_noise_sd * smooth_noise_sd);
 
     // Too smooth: length scales fixed at twice the box on a response that turns within a
     // tenth of it, no nugget. Its error bars miss most of its error; the excess is that error.

@@ -32,10 +32,16 @@ if(NOT configs OR NOT installed_plugins)
   message(FATAL_ERROR "install is missing TilthConfig.cmake or the plugin folder")
 endif()
 
+# Builds examples/`example` in `build_dir` against the installed prefix; further arguments go
+# to its configure step.
+function(build_example example build_dir)
+  string(JOIN " " what ${example} ${ARGN})
+  run_step("configure ${what}" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/${example} -B ${build_dir}
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release ${ARGN})
+  run_step("build ${what}" ${CMAKE_COMMAND} --build ${build_dir} -j2)
+endfunction()
 foreach(example embedding out_of_tree_plugin)
-  run_step("configure ${example}" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/${example} -B ${WORK_DIR}/${example}
-    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
-  run_step("build ${example}" ${CMAKE_COMMAND} --build ${WORK_DIR}/${example} -j2)
+  build_example(${example} ${WORK_DIR}/${example})
 endforeach()
 
 # A version the package must refuse (SameMajorVersion).
@@ -63,12 +69,19 @@ if(NOT step_output MATCHES "linear_cohesion" OR NOT step_output MATCHES "hertz_m
   message(FATAL_ERROR "tilth plugins does not list both models:\n${step_output}")
 endif()
 
-# The embedding example finds the installed Hertz-Mindlin plugin next to the installed core.
-run_step("run the embedding example" ${CMAKE_COMMAND} -E env TILTH_PLUGIN_PATH=
-  ${WORK_DIR}/embedding/soil_bin_draft --particles 150 --settle 0.05 --drag 0.01)
-if(NOT step_output MATCHES "mean draft force")
-  message(FATAL_ERROR "the embedding example printed no draft force:\n${step_output}")
-endif()
+# The embedding example built in `build_dir` finds the installed Hertz-Mindlin plugin next to
+# the installed core; `draft` is the line of its mean draft force.
+function(run_embedding what build_dir)
+  run_step("${what}" ${CMAKE_COMMAND} -E env TILTH_PLUGIN_PATH=
+    ${build_dir}/soil_bin_draft --particles 150 --settle 0.05 --drag 0.01)
+  string(REGEX MATCH "mean draft force[^\n]*" line "${step_output}")
+  if(NOT line)
+    message(FATAL_ERROR "the embedding example printed no draft force:\n${step_output}")
+  endif()
+  set(draft "${line}" PARENT_SCOPE)
+endfunction()
+run_embedding("run the embedding example" ${WORK_DIR}/embedding)
+set(default_draft "${draft}")
 
 # A user who builds with -mavx2, where Eigen would align its fixed-size types to 32 bytes
 # instead of 16, must get the library's layout of its classes (tilth/types.hpp, the
@@ -79,15 +92,10 @@ if(EXISTS /proc/cpuinfo)
   file(READ /proc/cpuinfo cpu_flags)
 endif()
 if(platform MATCHES "x86_64|AMD64" AND cpu_flags MATCHES "avx2")
-  string(REGEX MATCH "mean draft force[^\n]*" default_draft "${step_output}")
-  run_step("configure embedding with -mavx2" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/embedding -B ${WORK_DIR}/embedding_avx2
-    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-mavx2)
-  run_step("build embedding with -mavx2" ${CMAKE_COMMAND} --build ${WORK_DIR}/embedding_avx2 -j2)
-  run_step("run the embedding example built with -mavx2" ${CMAKE_COMMAND} -E env TILTH_PLUGIN_PATH=
-    ${WORK_DIR}/embedding_avx2/soil_bin_draft --particles 150 --settle 0.05 --drag 0.01)
-  string(REGEX MATCH "mean draft force[^\n]*" avx2_draft "${step_output}")
-  if(NOT avx2_draft STREQUAL default_draft)
-    message(FATAL_ERROR "built with -mavx2 the embedding example printed \"${avx2_draft}\", built without \"${default_draft}\"")
+  build_example(embedding ${WORK_DIR}/embedding_avx2 -DCMAKE_CXX_FLAGS=-mavx2)
+  run_embedding("run the embedding example built with -mavx2" ${WORK_DIR}/embedding_avx2)
+  if(NOT draft STREQUAL default_draft)
+    message(FATAL_ERROR "built with -mavx2 the embedding example printed \"${draft}\", built without \"${default_draft}\"")
   endif()
 else()
   message(STATUS "no AVX2 here: the -mavx2 build of the embedding example is not tried")
