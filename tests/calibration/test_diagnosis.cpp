@@ -83,6 +83,15 @@ TEST_SUITE("diagnosis") {
     // History matching: the truth's own region is not ruled out.
     CHECK(d.history.front().subset == "all");
     CHECK(d.history.front().non_implausible > 0.0);
+    // The emulator check: the baseline's emulators only (no effect chosen), one per measurement.
+    REQUIRE(d.emulator_quality.size() == d.measurements.size());
+    for (const auto& q : d.emulator_quality) {
+      INFO(q.observable);
+      CHECK(q.model == d.baseline.model.name());
+      CHECK(q.runs >= 16);
+      CHECK(q.spread_sd > q.seed_noise_sd);
+    }
+    CHECK(to_json(d).at("emulator_quality").items("emulator_quality").size() == d.measurements.size());
   }
 
   TEST_CASE("each catalog effect at a clear magnitude is named, its parameter recovered, the held-out gap at least halved") {
@@ -371,6 +380,39 @@ TEST_SUITE("diagnosis") {
     CHECK(error2 / latent > 1.5);                         // the latent variance alone is too small
     CHECK(error2 / variance < 0.97 * (error2 / latent));  // every prediction carries the floor
     CHECK(error2 / variance > 1.0);                       // which does not overcorrect
+  }
+
+  TEST_CASE("the emulator check: each observable's spread, seed noise and leave-one-out calibration") {
+    // Two observables on 20 runs in 2-D plus 4 repeats: a plane that spans 3 units with seed
+    // noise of sd 0.2, and pure noise of sd 0.5 that no parameter moves.
+    const Eigen::MatrixXd design = (latin_hypercube(2, 20, 61).coded.array() + 1.0) * 0.5;
+    Eigen::MatrixXd unit(24, 2);
+    unit.topRows(20) = design;
+    unit.bottomRows(4) = design.topRows(4);
+    RunOutputs outputs(unit.rows(), 2);
+    SeededRandom random(62);
+    for (Eigen::Index i = 0; i < unit.rows(); ++i) {
+      outputs.value(i, 0) = 2.0 * unit(i, 0) + unit(i, 1) + 0.2 * random.standard_normal();
+      outputs.value(i, 1) = 0.5 * random.standard_normal();
+    }
+    outputs.value(5, 1) = std::nan("");  // a run that did not measure it
+    ModelEmulator emulator(ModelSpec{}, {{"a", 0.0, 1.0, "1"}, {"b", 0.0, 1.0, "1"}}, {{"rig", "", "plane", "1"}, {"rig", "", "noise", "1"}});
+    emulator.fit(unit, outputs, 63);
+    const EmulatorQuality plane = emulator.quality(0), noise = emulator.quality(1);
+    MESSAGE("plane: spread " << plane.spread_sd << ", seed noise " << plane.seed_noise_sd << ", rms z " << plane.leave_one_out_rms_z
+                             << "; noise: spread " << noise.spread_sd << ", seed noise " << noise.seed_noise_sd);
+    CHECK(plane.model == "baseline");
+    CHECK(plane.observable == emulator.observables()[0].label());
+    CHECK(plane.runs == 24);
+    CHECK(noise.runs == 23);
+    CHECK(plane.spread_sd > 0.5);
+    CHECK(plane.seed_noise_sd > 0.1);
+    CHECK(plane.seed_noise_sd < 0.4);
+    CHECK(plane.seed_noise_sd / plane.spread_sd < 0.4);  // the runs resolve the plane
+    CHECK(plane.leave_one_out_rms_z > 0.6);               // a well-specified fit is calibrated
+    CHECK(plane.leave_one_out_rms_z < 1.5);
+    CHECK(noise.seed_noise_sd / noise.spread_sd > 0.7);  // the runs are all noise
+    CHECK(plane.approximation_sd == doctest::Approx(std::sqrt(emulator.approximation_variance(0))));
   }
 
   TEST_CASE("censored measurements: a bound the baseline cannot reach names the effect; one it exceeds costs nothing") {

@@ -201,8 +201,21 @@ void ModelEmulator::predict_columns(const Eigen::VectorXd& unit_point, const std
   }
 }
 
-Eigen::VectorXd ModelEmulator::leave_one_out_residuals(int observable) const {
-  return processes_.at(static_cast<std::size_t>(observable)).leave_one_out().standardised_residuals;
+EmulatorQuality ModelEmulator::quality(int observable) const {
+  const auto k = static_cast<std::size_t>(observable);
+  const GaussianProcess& process = processes_.at(k);
+  const Eigen::VectorXd& values = process.outputs();
+  const auto n = static_cast<double>(values.size());
+  const auto loo = process.leave_one_out();
+  EmulatorQuality q;
+  q.model = model_.name();
+  q.observable = observables_.at(k).label();
+  q.runs = static_cast<int>(values.size());
+  q.spread_sd = n > 1 ? std::sqrt((values.array() - values.mean()).square().sum() / (n - 1.0)) : 0.0;
+  q.seed_noise_sd = std::sqrt(std::max(0.0, loo.noise_variance));
+  q.approximation_sd = std::sqrt(approximation_variance_.at(k));
+  q.leave_one_out_rms_z = std::sqrt(loo.standardised_residuals.squaredNorm() / n);
+  return q;
 }
 
 namespace {
@@ -926,6 +939,11 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
     g.after_high = percentile(after, 0.975);
     g.shrinkage_low = percentile(shrink, 0.025);
     g.shrinkage_high = percentile(shrink, 0.975);
+  }
+  for (const ModelSpec* model : {&d.baseline.model, &d.chosen.model}) {
+    if (model != &d.baseline.model && model->name() == d.baseline.model.name()) break;
+    const ModelEmulator& emulator = emulators.get(*model);
+    for (const int column : d.measured_columns) d.emulator_quality.push_back(emulator.quality(column));
   }
   d.runs = emulators.runs();
   return d;

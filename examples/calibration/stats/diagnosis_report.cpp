@@ -128,6 +128,19 @@ json::Value to_json(const Diagnosis& d) {
     informative.push_back(x);
   }
   root.set("informative_unmeasured", informative);
+  json::Value quality = json::Value::array();
+  for (const auto& q : d.emulator_quality) {
+    json::Value x = json::Value::object();
+    x.set("model", json::Value(q.model));
+    x.set("observable", json::Value(q.observable));
+    x.set("runs", json::Value(q.runs));
+    x.set("spread_sd", json::Value(q.spread_sd));
+    x.set("seed_noise_sd", json::Value(q.seed_noise_sd));
+    x.set("approximation_sd", json::Value(q.approximation_sd));
+    x.set("leave_one_out_rms_z", json::Value(q.leave_one_out_rms_z));
+    quality.push_back(x);
+  }
+  root.set("emulator_quality", quality);
   json::Value gap = json::Value::object();
   const GapSummary& g = d.gap;
   gap.set("before", json::Value(g.before));
@@ -259,6 +272,21 @@ void write_report(const Diagnosis& d, const fs::path& directory, const std::stri
   report.table(gap_header, rows);
   report.paragraph(fmt::format("Held-out gap shrinkage: {:.0f} % (95 % bootstrap {:.0f} .. {:.0f} %).", 100 * g.shrinkage, 100 * g.shrinkage_low,
                                100 * g.shrinkage_high));
+
+  if (!d.emulator_quality.empty()) {
+    rows.clear();
+    for (const auto& q : d.emulator_quality)
+      rows.push_back({q.model, q.observable, std::to_string(q.runs), num(q.spread_sd), num(q.seed_noise_sd),
+                      num(q.spread_sd > 0.0 ? q.seed_noise_sd / q.spread_sd : NAN, 2), num(q.approximation_sd), num(q.leave_one_out_rms_z, 2)});
+    report.heading(2, "Emulator check");
+    report.table({"model", "observable", "runs", "spread over the design", "seed noise of one run", "noise / spread", "approximation sd",
+                  "leave-one-out rms z"},
+                 rows);
+    report.paragraph("Noise / spread near 1: one run's seed noise is as large as the observable's whole response over the parameter "
+                     "box, so it barely constrains the fit and an effect must move it by more than that to be seen (quieter "
+                     "experiments or repeats help; more design runs do not). A leave-one-out rms z well above 1: the emulator's own "
+                     "variance understates its error; the approximation sd, added to every prediction, makes up the difference.");
+  }
 
   // Figures: residuals by observable, candidate ranking, before/after.
   std::string residuals = "observable z_baseline z_chosen z_heldout_baseline z_heldout_chosen\n";

@@ -131,6 +131,21 @@ class Simulator {
 [[nodiscard]] std::vector<Parameter> model_parameters(const Simulator& simulator, const ModelSpec& model);
 [[nodiscard]] const Effect& find_effect(const std::vector<Effect>& catalog, const std::string& name);
 
+// One emulator of one observable, checked on its own design. A seed-noise sd near the spread
+// says one run's noise is as large as the response over the whole box (the observable barely
+// informs the fit, and an effect has to move it by more than that to be seen); a leave-one-out
+// rms z well above 1 says the Gaussian process's variance understates its error, which the
+// approximation sd (added to every prediction) makes up.
+struct EmulatorQuality {
+  std::string model;
+  std::string observable;  // its label
+  int runs = 0;            // design runs that measured it
+  double spread_sd = 0.0;  // sd of those runs' values over the design (output units)
+  double seed_noise_sd = 0.0;     // one run's seed-to-seed sd, the fitted nugget
+  double approximation_sd = 0.0;  // sqrt of ModelEmulator::approximation_variance
+  double leave_one_out_rms_z = 0.0;  // of the Gaussian process's own standardised LOO residuals
+};
+
 // Gaussian-process emulators of one model, one per observable of the simulator.
 class ModelEmulator {
  public:
@@ -154,8 +169,8 @@ class ModelEmulator {
   [[nodiscard]] const std::vector<Parameter>& parameters() const { return parameters_; }
   [[nodiscard]] const std::vector<ObservableId>& observables() const { return observables_; }
   [[nodiscard]] int runs() const { return static_cast<int>(unit_points_.rows()); }
-  // Standardised leave-one-out residuals of observable k (closed form), for emulator checks.
-  [[nodiscard]] Eigen::VectorXd leave_one_out_residuals(int observable) const;
+  // How well observable k's emulator resolves it over its design (the report's emulator check).
+  [[nodiscard]] EmulatorQuality quality(int observable) const;
   // The variance of observable k's emulator error that its Gaussian process's latent variance
   // leaves out, from leave-one-out (GaussianProcessLeaveOneOut::excess_variance); part of
   // every predicted variance.
@@ -278,6 +293,8 @@ struct Diagnosis {
   Fit chosen;  // the chosen model's fit (the baseline's when no effect)
   // Per single-effect candidate, its most telling unmeasured observables (best first, up to 3).
   std::vector<InformativeObservable> informative;
+  // The baseline's emulators and the chosen model's, on the measured observables.
+  std::vector<EmulatorQuality> emulator_quality;
   GapSummary gap;
   std::vector<std::pair<std::string, int>> runs;  // model -> simulations it took (new, not reused)
   // confirm(): simulated observables at the optima and the gap they give (NaN before).
