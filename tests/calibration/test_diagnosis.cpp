@@ -485,6 +485,41 @@ TEST_SUITE("diagnosis") {
     CHECK(summary.top2 == 1.0);
     CHECK(summary.confusion.size() == 1);
   }
+
+  TEST_CASE("twin summaries: the figures over the effect cases whose baseline leaves a held-out gap") {
+    // Five effect cases with held-out G before 1.2, 1.8, 2.5, 3.5 and NaN (no held-out
+    // observable), and a "none" case with a large gap, which no effect figure counts.
+    std::vector<TwinOutcome> outcomes;
+    const auto add = [&](const std::string& category, double before, double shrinkage, bool named) {
+      TwinOutcome o;
+      o.answer.category = category;
+      o.answer.magnitude = category == "none" ? 0.0 : 0.5;
+      o.verdict = named ? "psd" : "none";
+      o.top1 = named;
+      o.held_out_before = before;
+      o.shrinkage = shrinkage;
+      outcomes.push_back(o);
+    };
+    add("effect", 1.2, 0.0, false);
+    add("effect", 1.8, 0.1, true);
+    add("effect", 2.5, 0.6, true);
+    add("two-effects", 3.5, 0.2, false);
+    add("effect", std::nan(""), 0.0, false);
+    add("none", 4.0, 0.0, false);
+    const auto s = summarise(outcomes);
+    CHECK(s.effect_cases == 5);
+    CHECK(s.median_shrinkage == doctest::Approx(0.1));
+    CHECK(s.visible_cases == 2);
+    CHECK(s.visible_top1 == doctest::Approx(0.5));
+    CHECK(s.visible_median_shrinkage == doctest::Approx(0.4));
+    REQUIRE(s.power_by_gap.size() == 4);
+    CHECK(s.power_by_gap[0].first == "below 1.5");
+    CHECK(s.power_by_gap[0].second == std::pair<int, int>{0, 1});
+    CHECK(s.power_by_gap[1].second == std::pair<int, int>{1, 1});
+    CHECK(s.power_by_gap[2].second == std::pair<int, int>{1, 1});
+    CHECK(s.power_by_gap[3].first == "3 or more");
+    CHECK(s.power_by_gap[3].second == std::pair<int, int>{0, 1});
+  }
 }
 
 TEST_SUITE("diagnosis") {

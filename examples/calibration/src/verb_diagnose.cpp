@@ -485,6 +485,10 @@ int twin_score(std::span<const std::string> raw) {
                 {"false alarms on 'none'", fmt::format("{:.0f} % of {}", 100 * s.false_alarm, s.none_cases)},
                 {"median held-out gap shrinkage (effect cases)", fmt::format("{:.0f} % over {}", 100 * s.median_shrinkage, s.effect_cases)},
                 {"effect cases with the gap at least halved", fmt::format("{:.0f} %", 100 * s.share_halved)},
+                {fmt::format("effect cases the experiments show (held-out G before >= {:g})", dx::visible_gap),
+                 fmt::format("{} of {}", s.visible_cases, s.effect_cases)},
+                {"top-1 over those", s.visible_cases ? fmt::format("{:.0f} %", 100 * s.visible_top1) : "-"},
+                {"median held-out gap shrinkage over those", s.visible_cases ? fmt::format("{:.0f} %", 100 * s.visible_median_shrinkage) : "-"},
                 {"top-1 with repose angle alone (ablation)", s.ablation_top1 < 0 ? "not run" : fmt::format("{:.0f} %", 100 * s.ablation_top1)}});
   report.heading(2, "Confusion matrix (rows: truth, columns: verdict)");
   std::vector<std::string> header{"truth \\ verdict"};
@@ -504,6 +508,13 @@ int twin_score(std::span<const std::string> raw) {
   std::vector<std::vector<std::string>> power;
   for (const auto& [bin, counts] : s.power) power.push_back({bin, fmt::format("{} of {}", counts.first, counts.second)});
   report.table({"magnitude (share of the range from off)", "named at top 1"}, power);
+  power.clear();
+  for (const auto& [bin, counts] : s.power_by_gap) power.push_back({bin, fmt::format("{} of {}", counts.first, counts.second)});
+  report.table({"held-out G before (the gap the effect leaves the baseline)", "named at top 1"}, power);
+  report.paragraph(fmt::format("An effect whose calibrated baseline still fits the held-out experiments within their noise (G before "
+                               "below {:g}) is one these experiments barely show: it has little gap to shrink, and \"no effect "
+                               "needed\" is then what the data support.",
+                               dx::visible_gap));
   report.heading(2, "Cases");
   report.table({"case", "truth", "magnitude", "verdict", "top 1", "top 2", "held-out G before", "after", "shrinkage", "true phi", "recovered phi",
                 "repose angle alone"},
@@ -537,6 +548,10 @@ plot "confusion.dat" using 2:1:3 with image notitle, "" using 2:1:(stringcolumn(
   summary.set("effect_cases", json::Value(s.effect_cases));
   summary.set("median_shrinkage", json::Value(s.median_shrinkage));
   summary.set("share_halved", json::Value(s.share_halved));
+  summary.set("visible_gap", json::Value(dx::visible_gap));
+  summary.set("visible_cases", json::Value(s.visible_cases));
+  summary.set("visible_top1", s.visible_cases ? json::Value(s.visible_top1) : json::Value());
+  summary.set("visible_median_shrinkage", s.visible_cases ? json::Value(s.visible_median_shrinkage) : json::Value());
   summary.set("ablation_top1", s.ablation_top1 < 0 ? json::Value() : json::Value(s.ablation_top1));
   json::write_file(out / "summary.json", summary);
   fmt::print("{} cases: top-1 {:.0f} %, top-2 {:.0f} %, false alarms {:.0f} % of {} none, median held-out shrinkage {:.0f} %{}\nreport: {}\n", s.cases,

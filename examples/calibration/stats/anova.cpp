@@ -10,6 +10,7 @@
 #include <map>
 
 #include "tilth_calibrate/errors.hpp"
+#include "tilth_calibrate/quantiles.hpp"
 
 namespace tilth::calibration {
 namespace {
@@ -438,11 +439,6 @@ EffectScreening standardised_effects(const ModelFit& fit, double alpha) {
     s.method = "Lenth's pseudo standard error";
     std::vector<double> a;
     for (const auto& e : s.effects) a.push_back(std::abs(e.coef_coded));
-    auto median = [](std::vector<double> v) {
-      std::sort(v.begin(), v.end());
-      const std::size_t h = v.size() / 2;
-      return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
-    };
     const double s0 = 1.5 * median(a);
     std::vector<double> small;
     for (double v : a)

@@ -15,6 +15,7 @@
 
 #include "tilth_calibrate/design.hpp"
 #include "tilth_calibrate/errors.hpp"
+#include "tilth_calibrate/quantiles.hpp"
 #include "tilth_calibrate/random.hpp"
 
 namespace tilth::calibration::diagnosis {
@@ -578,16 +579,6 @@ Eigen::VectorXd beyond_span(const Eigen::MatrixXd& basis, const Eigen::VectorXd&
   for (Eigen::Index k = 0; k < s.size(); ++k)
     if (s(k) > 1e-8 * s(0)) out -= svd.matrixU().col(k) * svd.matrixU().col(k).dot(v);
   return out;
-}
-
-double percentile(std::vector<double> v, double q) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return not_a_number;
-  std::sort(v.begin(), v.end());
-  const double position = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(position));
-  const auto hi = std::min(v.size() - 1, lo + 1);
-  return v[lo] + (position - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "tilth_calibrate/errors.hpp"
+#include "tilth_calibrate/quantiles.hpp"
 #include "tilth_calibrate/random.hpp"
 
 namespace tilth::calibration::diagnosis {
@@ -190,8 +191,8 @@ TwinSummary summarise(const std::vector<TwinOutcome>& outcomes) {
   TwinSummary s;
   s.cases = static_cast<int>(outcomes.size());
   if (outcomes.empty()) return s;
-  std::vector<double> shrink;
-  int top1 = 0, top2 = 0, alarms = 0, ablation = 0, ablation_runs = 0;
+  std::vector<double> shrink, visible_shrink;
+  int top1 = 0, top2 = 0, alarms = 0, ablation = 0, ablation_runs = 0, visible_top1 = 0;
   const auto index_of = [](std::vector<std::string>& list, const std::string& label) {
     const auto at = std::find(list.begin(), list.end(), label);
     if (at != list.end()) return static_cast<std::size_t>(at - list.begin());
@@ -199,7 +200,8 @@ TwinSummary summarise(const std::vector<TwinOutcome>& outcomes) {
     return list.size() - 1;
   };
   std::map<std::pair<std::size_t, std::size_t>, int> counts;
-  std::map<std::string, std::pair<int, int>> power;
+  std::map<std::string, std::pair<int, int>> power, power_by_gap;
+  const std::vector<std::string> gap_bins{"below 1.5", "1.5-2", "2-3", "3 or more"};
   for (const auto& o : outcomes) {
     top1 += o.top1 ? 1 : 0;
     top2 += o.top2 ? 1 : 0;
@@ -214,6 +216,17 @@ TwinSummary summarise(const std::vector<TwinOutcome>& outcomes) {
       const std::string bin = m < 0.4 ? "0.15-0.4" : m < 0.7 ? "0.4-0.7" : "0.7-1";
       power[bin].second += 1;
       power[bin].first += o.top1 ? 1 : 0;
+      const double g = o.held_out_before;
+      if (std::isfinite(g)) {
+        auto& by_gap = power_by_gap[gap_bins[g < 1.5 ? 0 : g < visible_gap ? 1 : g < 3.0 ? 2 : 3]];
+        by_gap.second += 1;
+        by_gap.first += o.top1 ? 1 : 0;
+      }
+      if (g >= visible_gap) {
+        ++s.visible_cases;
+        visible_top1 += o.top1 ? 1 : 0;
+        visible_shrink.push_back(o.shrinkage);
+      }
     }
     if (!o.ablation_verdict.empty()) {
       ++ablation_runs;
@@ -225,16 +238,21 @@ TwinSummary summarise(const std::vector<TwinOutcome>& outcomes) {
   s.top2 = static_cast<double>(top2) / s.cases;
   s.false_alarm = s.none_cases > 0 ? static_cast<double>(alarms) / s.none_cases : 0.0;
   if (!shrink.empty()) {
-    std::sort(shrink.begin(), shrink.end());
-    const std::size_t n = shrink.size();
-    s.median_shrinkage = n % 2 ? shrink[n / 2] : 0.5 * (shrink[n / 2 - 1] + shrink[n / 2]);
-    s.share_halved = static_cast<double>(std::count_if(shrink.begin(), shrink.end(), [](double x) { return x >= 0.5; })) / n;
+    s.median_shrinkage = median(shrink);
+    s.share_halved = static_cast<double>(std::count_if(shrink.begin(), shrink.end(), [](double x) { return x >= 0.5; })) /
+                     static_cast<double>(shrink.size());
+  }
+  if (!visible_shrink.empty()) {
+    s.visible_top1 = static_cast<double>(visible_top1) / s.visible_cases;
+    s.visible_median_shrinkage = median(visible_shrink);
   }
   if (ablation_runs > 0) s.ablation_top1 = static_cast<double>(ablation) / ablation_runs;
   s.confusion.assign(s.truth_labels.size(), std::vector<int>(s.verdict_labels.size(), 0));
   for (const auto& [key, n] : counts) s.confusion[key.first][key.second] = n;
   for (const auto& bin : {"0.15-0.4", "0.4-0.7", "0.7-1"})
     if (power.count(bin)) s.power.emplace_back(bin, power[bin]);
+  for (const auto& bin : gap_bins)
+    if (power_by_gap.count(bin)) s.power_by_gap.emplace_back(bin, power_by_gap[bin]);
   return s;
 }
 

@@ -77,6 +77,12 @@ struct TwinOutcome {
 
 [[nodiscard]] TwinOutcome score_case(const TwinAnswer& answer, const Diagnosis& diagnosis, const Diagnosis* ablation);
 
+// An effect case whose calibrated baseline leaves a held-out gap G before of at least this
+// (an rms z) is one the experiments show: only there can the gap shrink. A figure about the
+// suite, not a rule of the diagnosis; proposed after the first two DEM suites had been scored
+// (thirteenth session), so the figures over it describe those suites rather than test them.
+inline constexpr double visible_gap = 2.0;
+
 struct TwinSummary {
   int cases = 0;
   double top1 = 0.0, top2 = 0.0;       // shares of all cases
@@ -90,6 +96,11 @@ struct TwinSummary {
   std::vector<std::vector<int>> confusion;  // [truth][verdict]
   // Detection power: share of effect truths named at top 1, by magnitude bin.
   std::vector<std::pair<std::string, std::pair<int, int>>> power;  // bin -> (named, cases)
+  // The same by the held-out gap G before the effect leaves (its size as the experiments see it).
+  std::vector<std::pair<std::string, std::pair<int, int>>> power_by_gap;
+  int visible_cases = 0;                  // effect cases with G before >= visible_gap
+  double visible_top1 = 0.0;              // of those, the share named at top 1
+  double visible_median_shrinkage = 0.0;  // their median held-out gap shrinkage
 };
 
 [[nodiscard]] TwinSummary summarise(const std::vector<TwinOutcome>& outcomes);
