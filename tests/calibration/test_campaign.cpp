@@ -17,6 +17,7 @@
 #include <fstream>
 #include <map>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -45,8 +46,8 @@ std::string quote(const std::string& s) {
 
 Result run_command(const std::string& prefix, const std::vector<std::string>& args, const fs::path& log) {
   std::string command = prefix + quote(TILTH_CALIBRATE_EXE);
-  for (const auto& a : args) command += " " + quote(a);
-  command += " >/dev/null 2>" + quote(log.string());
+  for (const auto& a : args) command.append(" ").append(quote(a));
+  command.append(" >/dev/null 2>").append(quote(log.string()));
   const int raw = std::system(command.c_str());
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_text_file(log)};
 }
@@ -76,6 +77,25 @@ int count_status(const std::map<std::string, std::pair<std::string, int>>& runs,
   int n = 0;
   for (const auto& [key, r] : runs) n += r.first == status;
   return n;
+}
+
+// The processes whose parent is `parent` (from /proc), e.g. a campaign's running simulations.
+std::vector<pid_t> children_of(pid_t parent) {
+  std::vector<pid_t> children;
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+    // pid (comm) state ppid ...: the command may hold spaces, so read after its last ')'.
+    const auto close = text.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(text.substr(close + 1));
+    std::string state;
+    pid_t ppid = 0;
+    if (rest >> state >> ppid && ppid == parent) children.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return children;
 }
 
 // The uninterrupted tiny campaign, run once per build of the program and shared by the suites.
@@ -165,6 +185,12 @@ TEST_SUITE("campaign") {
          "measurements: nowhere/measured.yaml", "measurements", "not found"},
         {"unknown_verification", "- {experiment: rod-drop, observable: insertion_depth}",
          "- {experiment: rod-drop, observable: insertion_speed}", "verification[1].observable", "insertion_speed"},
+        // The later stages' designs, checked before the first run rather than hours into it.
+        {"screening_size", "screening: {runs: 12,", "screening: {runs: 16,", "screening.runs", "12, 20 or 24"},
+        {"one_factor_carried", "max_factors: 3}", "max_factors: 3, factors: [G]}", "screening.factors", "2 to 7"},
+        {"factor_carried_twice", "max_factors: 3}", "max_factors: 3, factors: [G, C, G]}", "screening.factors", "'G' is listed twice"},
+        {"response_model", "box_behnken: {centre_points: 3}", "box_behnken: {centre_points: 3, model: quadratik}", "box_behnken.model",
+         "quadratik"},
     };
     for (const auto& c : cases) {
       CAPTURE(c.name);
@@ -194,14 +220,27 @@ TEST_SUITE("resume") {
       execl(exe.c_str(), exe.c_str(), "run", campaign.c_str(), "--out", out.c_str(), "--jobs", "2", "--quiet", nullptr);
       _exit(127);
     }
-    // Kill it in the middle of the screening stage, with runs in flight.
     std::map<std::string, std::pair<std::string, int>> before;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-    while (std::chrono::steady_clock::now() < deadline) {
-      before = stored_runs(dir / "runs.sqlite");
-      if (count_status(before, "done") >= 6) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
+    const auto wait_for_done = [&](int runs) {
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+      while (std::chrono::steady_clock::now() < deadline) {
+        before = stored_runs(dir / "runs.sqlite");
+        if (count_status(before, "done") >= runs) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    };
+    // One simulation stopped from outside (as Ctrl-C or the out-of-memory killer would): not a
+    // failure of that run, which goes back to the queue.
+    wait_for_done(2);
+    std::vector<pid_t> simulations = children_of(pid);
+    REQUIRE_FALSE(simulations.empty());
+    ::kill(simulations.front(), SIGTERM);
+    // A second campaign on the same folder is refused while the first holds the store.
+    const Result second = calibrate({"run", tiny_campaign.string(), "--out", dir.string(), "--resume", "--quiet"}, work / "second.log");
+    CHECK(second.status == 1);
+    CHECK_MESSAGE(second.err.find("another tilth-calibrate is using this run store") != std::string::npos, second.err);
+    // Kill it in the middle of the screening stage, with runs in flight.
+    wait_for_done(6);
     ::kill(pid, SIGKILL);
     int status = 0;
     waitpid(pid, &status, 0);
@@ -209,6 +248,13 @@ TEST_SUITE("resume") {
     before = stored_runs(dir / "runs.sqlite");  // the state at the kill
     REQUIRE(count_status(before, "done") >= 6);
     REQUIRE(count_status(before, "done") < 34);
+    CHECK(count_status(before, "failed") == 0);
+    // The finished runs are in runs.sqlite itself, not only in its write-ahead log: a copy of
+    // the database file alone (as a commit of the store holds) has them all.
+    const fs::path copy = work / "killed-copy.sqlite";
+    fs::remove(copy);
+    fs::copy_file(dir / "runs.sqlite", copy);
+    CHECK(count_status(stored_runs(copy), "done") >= count_status(before, "done"));
 
     // Resumed with two DEM threads a run: the observables, and so the report, do not change.
     const Result r = calibrate({"run", tiny_campaign.string(), "--out", dir.string(), "--jobs", "1", "--threads", "2", "--resume"},
@@ -224,6 +270,7 @@ TEST_SUITE("resume") {
       // Finished before the kill: never run again. In flight at the kill: redone once more.
       if (state.first == "done") CHECK(after.at(key).second == state.second);
       if (state.first == "running") CHECK(after.at(key).second == state.second + 1);
+      if (state.first == "queued" && state.second > 0) CHECK(after.at(key).second == state.second + 1);  // interrupted
     }
     check_same_report(ref, dir);
   }

@@ -226,9 +226,9 @@ TEST_SUITE("diagnosis") {
     const DiagnosisOptions options = quick();
     EmulatorSet emulators(simulator, options);
     std::vector<Measurement> m{{{"repose-funnel", "particles=999", "repose_angle", "deg"}, 35.0, 0.5, 1}};
-    CHECK_THROWS_WITH_AS(diagnose(emulators, m, options), doctest::Contains("repose-funnel[particles=999]/repose_angle"), InputError);
+    CHECK_THROWS_WITH_AS((void)diagnose(emulators, m, options), doctest::Contains("repose-funnel[particles=999]/repose_angle"), InputError);
     m = {{simulator.observables().front(), 35.0, 0.0, 1}};
-    CHECK_THROWS_WITH_AS(diagnose(emulators, m, options), doctest::Contains("sd > 0"), InputError);
+    CHECK_THROWS_WITH_AS((void)diagnose(emulators, m, options), doctest::Contains("sd > 0"), InputError);
   }
 }
 

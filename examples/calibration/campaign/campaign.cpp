@@ -10,6 +10,8 @@
 #include <set>
 
 #include "embedded_campaigns.hpp"
+#include "tilth_calibrate/design.hpp"
+#include "tilth_calibrate/model.hpp"
 #include "yaml_reader.hpp"
 #include "tilth/experiments/experiments.hpp"
 #include "tilth/experiments/observable_file.hpp"
@@ -140,15 +142,28 @@ Campaign load_campaign(const std::filesystem::path& path) {
   if (const YAML::Node s = root["screening"]) {
     r.only(s, "screening", {"runs", "centre_points", "alpha", "max_factors", "factors"});
     c.screening_runs = r.integer_or(s, "screening", "runs", 12, 4, 48);
+    // The designs the later stages build, checked now rather than hours into the campaign.
+    const std::vector<int> sizes = plackett_burman_run_options();
+    if (std::find(sizes.begin(), sizes.end(), c.screening_runs) == sizes.end())
+      r.fail(s["runs"], "screening.runs", fmt::format("Plackett-Burman designs here have 12, 20 or 24 runs, not {}", c.screening_runs));
+    if (c.screening_runs - 1 < static_cast<int>(c.factors.size()))
+      r.fail(s["runs"], "screening.runs",
+             fmt::format("a {}-run Plackett-Burman design has room for {} factors, and the campaign has {}", c.screening_runs,
+                         c.screening_runs - 1, c.factors.size()));
     c.screening_centre = r.integer_or(s, "screening", "centre_points", 3, 0, 20);
     c.screening_alpha = r.number_or(s, "screening", "alpha", 0.05);
-    c.screening_max = r.integer_or(s, "screening", "max_factors", 4, 1, 7);
+    // A response surface needs two factors at least (a central composite), Box-Behnken 3 to 7.
+    c.screening_max = r.integer_or(s, "screening", "max_factors", 4, 2, 7);
     if (const YAML::Node chosen = s["factors"]) {
-      if (!chosen.IsSequence()) r.fail(chosen, "screening.factors", "must be a list of factor symbols");
+      if (!chosen.IsSequence() || chosen.size() < 2 || chosen.size() > 7)
+        r.fail(chosen, "screening.factors", "must be a list of 2 to 7 factor symbols");
       for (const auto& symbol : chosen) {
+        if (!symbol.IsScalar()) r.fail(symbol, "screening.factors", "must be a list of factor symbols");
         const auto name = symbol.as<std::string>();
         if (std::none_of(c.factors.begin(), c.factors.end(), [&](const Factor& f) { return f.symbol == name; }))
           r.fail(symbol, "screening.factors", fmt::format("'{}' is not one of the factors", name));
+        if (std::find(c.steepest_factors.begin(), c.steepest_factors.end(), name) != c.steepest_factors.end())
+          r.fail(symbol, "screening.factors", fmt::format("'{}' is listed twice", name));
         c.steepest_factors.push_back(name);
       }
     }
@@ -167,6 +182,14 @@ Campaign load_campaign(const std::filesystem::path& path) {
     r.only(s, "box_behnken", {"centre_points", "model", "reduce", "centre_step"});
     c.bbd_centre = r.integer_or(s, "box_behnken", "centre_points", c.bbd_centre, 2, 20);
     c.bbd_model = r.text_or(s, "box_behnken", "model", c.bbd_model);
+    // Its terms are checked against every factor: those carried on are known only after screening.
+    std::vector<std::string> symbols;
+    for (const auto& f : c.factors) symbols.push_back(f.symbol);
+    try {
+      (void)model_terms(c.bbd_model, symbols);
+    } catch (const std::exception& e) {
+      r.fail(s["model"], "box_behnken.model", e.what());
+    }
     c.bbd_reduce = r.boolean_or(s, "box_behnken", "reduce", c.bbd_reduce);
     c.bbd_centre_step = r.integer_or(s, "box_behnken", "centre_step", 0, 0, c.steepest_runs);
   }

@@ -55,6 +55,19 @@ double response_of(const ex::ObservableRecord& record, const std::string& observ
   return o->estimate.value;
 }
 
+// Runs that met their experiment's time limit before its end state (a funnel still
+// discharging, a pile still moving) are measured as they stood; the report names them, so a
+// reader sees which responses are not of a finished experiment.
+void note_unfinished(Report& report, const std::vector<ex::ObservableRecord>& records, const std::vector<RunRequest>& requests) {
+  std::string list;
+  for (std::size_t i = 0; i < records.size(); ++i)
+    if (records[i].run && records[i].run->stop_reason == "max_time")
+      list += fmt::format("{}{} ({} spheres in the scene at {:.3g} s)", list.empty() ? "" : ", ", requests[i].label, records[i].run->particles,
+                          records[i].run->simulated_time);
+  if (!list.empty())
+    report.paragraph("Stopped at the experiment's time limit (`max_time`) before its end state and measured as they stood: " + list + ".");
+}
+
 // The request for a point: the experiment's fixed settings, then the factor values.
 RunRequest request_at(const Campaign& c, const std::string& experiment, const std::vector<std::pair<const Factor*, double>>& values,
                       std::string label, std::uint64_t seed) {
@@ -166,6 +179,7 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
     }
     report.table(header, rows);
     write_csv(out / "tables" / "screening.csv", header, rows);
+    note_unfinished(report, pb_records, requests);
   }
   report.heading(3, "ANOVA of the first-order model (Table 6)");
   anova_table(report, pb_fit);
@@ -269,6 +283,7 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
     }
     report.table(header, rows);
     write_csv(out / "tables" / "steepest.csv", header, rows);
+    note_unfinished(report, path_records, requests);
   }
   if (finish("steepest")) return out / "report.md";
 
@@ -331,6 +346,7 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
     }
     report.table(header, rows);
     write_csv(out / "tables" / "box_behnken.csv", header, rows);
+    note_unfinished(report, bbd_records, requests);
   }
   report.heading(3, fmt::format("ANOVA ({} model{})", c.bbd_model, c.bbd_reduce ? ", backward reduction at p > 0.1" : ""));
   if (!reduced.removed.empty()) {
@@ -412,6 +428,7 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
     for (auto& r : rows) r.resize(header.size());
     report.table(header, rows);
     write_csv(out / "tables" / "verification.csv", header, rows);
+    note_unfinished(report, verify_records, requests);
   }
 
   // ---------------- the paper's own numbers ----------------

@@ -166,10 +166,14 @@ void ProcessExecutor::execute(const std::vector<RunRequest>& jobs, const JobEven
       while ((n = read(it->err_fd, buffer, sizeof buffer)) > 0) it->err_tail.append(buffer, static_cast<std::size_t>(n));
       close(it->err_fd);
       const double wall = seconds_now() - it->started;
+      const bool stopped_from_outside = WIFSIGNALED(status) && (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM ||
+                                                                WTERMSIG(status) == SIGHUP || WTERMSIG(status) == SIGKILL);
       if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && std::filesystem::exists(it->out)) {
-        const std::string text = read_text(it->out);
+        // Recorded before the file goes: a campaign killed between the two keeps the run.
+        events.done(it->job, read_text(it->out), wall);
         std::filesystem::remove(it->out);
-        events.done(it->job, text, wall);
+      } else if (stopped_from_outside) {
+        events.interrupted(it->job, fmt::format("killed by signal {} after {:.0f} s", WTERMSIG(status), wall));
       } else {
         std::string why = WIFSIGNALED(status) ? fmt::format("killed by signal {}", WTERMSIG(status))
                                               : fmt::format("exit status {}", WEXITSTATUS(status));
@@ -324,6 +328,12 @@ std::vector<std::optional<ex::ObservableRecord>> Runner::run_collecting(const st
     store_.mark_failed(pending[job].run_key, message, wall);
     failures.push_back(fmt::format("{} ({}, seed {}): {}", pending[job].label, pending[job].experiment, pending[job].seed, message));
     display_.finished(pending[job].label, false, wall);
+  };
+  events.interrupted = [&](std::size_t job, const std::string& message) {
+    store_.mark_interrupted(pending[job].run_key);
+    failures.push_back(fmt::format("{} ({}, seed {}): interrupted, {}; not recorded as failed, the next run of this command redoes it",
+                                   pending[job].label, pending[job].experiment, pending[job].seed, message));
+    display_.finished(pending[job].label, false, 0.0);
   };
   if (!pending.empty()) executor_.execute(pending, events);
   for (std::size_t j = 0; j < pending.size(); ++j)

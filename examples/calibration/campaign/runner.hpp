@@ -40,6 +40,9 @@ struct JobEvents {
   std::function<void(std::size_t job)> started;
   std::function<void(std::size_t job, const std::string& observables, double wall_seconds)> done;
   std::function<void(std::size_t job, const std::string& message, double wall_seconds)> failed;
+  // Stopped from outside (killed by SIGINT, SIGTERM, SIGHUP or SIGKILL, e.g. Ctrl-C or the
+  // out-of-memory killer): no result and no failure of the run itself, so redone next time.
+  std::function<void(std::size_t job, const std::string& message)> interrupted;
   // The job's latest progress line (simulated time, ETA), for the display.
   std::function<void(std::size_t job, const std::string& line)> progress;
 };

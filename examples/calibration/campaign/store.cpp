@@ -1,10 +1,15 @@
 // SPDX-License-Identifier: MIT
 #include "store.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <sqlite3.h>
+#include <sys/file.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 
 namespace tilth::calibration::campaign {
 namespace {
@@ -96,9 +101,25 @@ const char* status_name(RunStatus status) {
 }
 
 RunStore::RunStore(const std::filesystem::path& file) : file_(file) {
+  // One process at a time: a second campaign or diagnosis on the same store would requeue the
+  // first one's runs in flight and write the same scratch files. The lock goes with the process
+  // (a killed campaign leaves none behind).
+  const std::filesystem::path lock_file = file.string() + ".lock";
+  lock_fd_ = open(lock_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0) throw StoreError(fmt::format("{}: cannot open the store's lock: {}", lock_file.string(), std::strerror(errno)));
+  if (flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int why = errno;
+    close(lock_fd_);
+    if (why == EWOULDBLOCK)
+      throw StoreError(fmt::format("{}: another tilth-calibrate is using this run store (a campaign or diagnosis still running?); "
+                                   "wait for it or stop it, then run again",
+                                   file.string()));
+    throw StoreError(fmt::format("{}: cannot lock the store: {}", lock_file.string(), std::strerror(why)));
+  }
   if (sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
     const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
+    close(lock_fd_);
     throw StoreError(fmt::format("{}: cannot open the run store: {}", file.string(), why));
   }
   sqlite3_busy_timeout(db_, 10000);
@@ -116,7 +137,16 @@ RunStore::RunStore(const std::filesystem::path& file) : file_(file) {
       " queued_at REAL, started_at REAL, finished_at REAL)");
 }
 
-RunStore::~RunStore() { sqlite3_close(db_); }
+RunStore::~RunStore() {
+  sqlite3_close(db_);
+  close(lock_fd_);
+}
+
+// The write-ahead log folded into the database after each finished run: a campaign is stopped
+// by a kill, never closed, and its runs would otherwise live only in runs.sqlite-wal until
+// SQLite's automatic checkpoint (1000 pages, dozens of runs), so a copy or commit of
+// runs.sqlite alone would lack them. Best effort: a reader holding the log only delays it.
+void RunStore::checkpoint() const { sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr); }
 
 void RunStore::execute(const std::string& sql) const {
   char* error = nullptr;
@@ -158,11 +188,22 @@ void RunStore::mark_done(const std::string& run_key, const std::string& observab
               file_);
   s.bind(1, observables).bind(2, wall_seconds).bind(3, now_seconds()).bind(4, run_key);
   s.step();
+  checkpoint();
 }
 
 void RunStore::mark_failed(const std::string& run_key, const std::string& message, double wall_seconds) {
-  Statement s(db_, "UPDATE runs SET status = 'failed', message = ?, wall_seconds = ?, finished_at = ? WHERE run_key = ?", file_);
+  // Never over a finished run: its observables stay.
+  Statement s(db_,
+              "UPDATE runs SET status = 'failed', message = ?, wall_seconds = ?, finished_at = ? WHERE run_key = ? AND status != 'done'",
+              file_);
   s.bind(1, message).bind(2, wall_seconds).bind(3, now_seconds()).bind(4, run_key);
+  s.step();
+  checkpoint();
+}
+
+void RunStore::mark_interrupted(const std::string& run_key) {
+  Statement s(db_, "UPDATE runs SET status = 'queued' WHERE run_key = ? AND status = 'running'", file_);
+  s.bind(1, run_key);
   s.step();
 }
 

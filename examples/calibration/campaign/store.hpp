@@ -4,7 +4,8 @@
 // keyed by scene hash and seed. Every state change (queued -> running -> done | failed) is
 // one transaction, so a campaign killed at any moment finds each run either finished (with
 // its observables) or not, never half-written. A run found "running" on opening was in
-// flight when the campaign died and is redone.
+// flight when the campaign died and is redone. One process uses a store at a time (a lock
+// file beside it, runs.sqlite.lock, held while the store is open).
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -52,6 +53,8 @@ class RunStore {
   void mark_running(const std::string& run_key);  // attempts + 1
   void mark_done(const std::string& run_key, const std::string& observables, double wall_seconds);
   void mark_failed(const std::string& run_key, const std::string& message, double wall_seconds);
+  // A run stopped from outside (its process killed by a signal): queued again, to be redone.
+  void mark_interrupted(const std::string& run_key);
   // Runs left "running" by a campaign that died: back to queued. Returns how many.
   int requeue_interrupted();
   [[nodiscard]] std::vector<StoredRun> all() const;
@@ -59,8 +62,10 @@ class RunStore {
 
  private:
   void execute(const std::string& sql) const;
+  void checkpoint() const;
   std::filesystem::path file_;
   sqlite3* db_ = nullptr;
+  int lock_fd_ = -1;  // flock held for the store's lifetime
 };
 
 }  // namespace tilth::calibration::campaign
