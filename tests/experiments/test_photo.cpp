@@ -202,6 +202,29 @@ TEST_SUITE("measurement") {
     CHECK(std::abs(m.repose_angle_right.value - photo.right_deg) < 0.5);
   }
 
+  TEST_CASE("a pile that runs out of the photo: its toe radius is only a lower bound") {
+    const SyntheticPhoto photo = draw_photo(false, 9U);
+    PhotoOptions options;
+    options.metres_per_pixel = photo.metres_per_pixel();
+    options.threshold = 120;
+    options.base_row = photo.base_row;
+    options.axis_column = photo.apex_x;
+    const PileMeasurement whole = measure_photo(photo.image, options);
+    CHECK_FALSE(whole.pile_toe_radius.lower_bound);
+    CHECK_FALSE(whole.toe_runout.lower_bound);
+    // The right flank (38 deg, 260 px high) reaches x = 803 px: cut the photo at 700 px.
+    const int width = 700;
+    Image cut(width, photo.image.height, photo.image.channels);
+    for (int row = 0; row < photo.image.height; ++row)
+      for (int col = 0; col < width; ++col)
+        cut.pixels[static_cast<std::size_t>(row) * width + col] = photo.image.pixels[static_cast<std::size_t>(row) * photo.image.width + col];
+    const PileMeasurement cropped = measure_photo(cut, options);
+    CHECK(cropped.pile_toe_radius.lower_bound);
+    CHECK(cropped.toe_runout.lower_bound);
+    CHECK(cropped.pile_toe_radius.value < whole.pile_toe_radius.value);
+    CHECK(std::abs(cropped.repose_angle_left.value - photo.left_deg) < 0.5);  // the flanks are still measured
+  }
+
   TEST_CASE("photo round trip: a rendered simulated pile written as PNG and read as a photo gives the same angle") {
     const double r = 0.5e-3;
     const auto pile = tilth::testing::cone_pile(37.0, 150.0 * r, r, 12U);

@@ -248,11 +248,19 @@ PileMeasurement measure_photo(const Image& photo, const PhotoOptions& options, s
   if (!profile_options.toe_exclusion_height) {
     profile_options.toe_exclusion_height = 0.0;  // grain size unknown from a photo
   }
+  PileMeasurement m;
   try {
-    return summarise_pile(measure_profile(ps.silhouette, profile_options), std::nullopt, std::nullopt);
+    m = summarise_pile(measure_profile(ps.silhouette, profile_options), std::nullopt, std::nullopt);
   } catch (const Error& e) {
     throw Error(fmt::format("{}: {}", source, e.what()));
   }
+  // A pile that runs out of the frame has its toe cut off: what is measured of the footprint
+  // is then only a lower bound (the flank fit, above the toe, is unaffected).
+  if (ps.touches_side) {
+    m.pile_toe_radius.lower_bound = true;
+    m.toe_runout.lower_bound = true;
+  }
+  return m;
 }
 
 PileMeasurement measure_photo(const std::filesystem::path& file, const PhotoOptions& options) {
