@@ -170,6 +170,19 @@ TEST_SUITE("campaign") {
     check_same_report(dir, again);
   }
 
+  TEST_CASE("a store holding another campaign's runs is refused") {
+    const fs::path dir = reference();
+    const fs::path other = work / "other-campaign";
+    fs::remove_all(other);
+    fs::create_directories(other);
+    fs::copy_file(dir / "runs.sqlite", other / "runs.sqlite");
+    const fs::path file = variant("renamed", "name: tiny", "name: tiny-other");
+    const Result r = calibrate({"run", file.string(), "--out", other.string(), "--resume", "--quiet"}, work / "other-campaign.log");
+    CHECK(r.status == 1);
+    CHECK_MESSAGE(r.err.find("holds the runs of campaign 'tiny', not 'tiny-other'") != std::string::npos, r.err);
+    CHECK_FALSE(fs::exists(other / "report.md"));
+  }
+
   TEST_CASE("bad inputs stop before any simulation, naming the file and key") {
     struct Case {
       const char* name;

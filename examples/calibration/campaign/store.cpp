@@ -135,6 +135,22 @@ RunStore::RunStore(const std::filesystem::path& file) : file_(file) {
       " observables TEXT NOT NULL DEFAULT '', message TEXT NOT NULL DEFAULT '',"
       " attempts INTEGER NOT NULL DEFAULT 0, wall_seconds REAL NOT NULL DEFAULT 0,"
       " queued_at REAL, started_at REAL, finished_at REAL)");
+  execute("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)");
+}
+
+void RunStore::claim_campaign(const std::string& name) {
+  Statement s(db_, "SELECT value FROM meta WHERE key = 'campaign'", file_);
+  if (s.step()) {
+    const std::string owner = s.text(0);
+    if (owner != name)
+      throw StoreError(fmt::format("{}: this store holds the runs of campaign '{}', not '{}'; give the campaign another --out "
+                                   "(or, to reuse its runs on purpose, a copy of the store)",
+                                   file_.string(), owner, name));
+    return;
+  }
+  Statement insert(db_, "INSERT INTO meta (key, value) VALUES ('campaign', ?)", file_);
+  insert.bind(1, name);
+  insert.step();
 }
 
 RunStore::~RunStore() {

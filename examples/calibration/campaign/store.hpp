@@ -48,6 +48,10 @@ class RunStore {
   RunStore& operator=(const RunStore&) = delete;
 
   [[nodiscard]] std::optional<StoredRun> find(const std::string& run_key) const;
+  // The campaign whose runs the store holds: recorded by its first `run`, and a campaign of
+  // another name is refused (StoreError), e.g. the small embedded one run into a folder of the
+  // paper-scale one. Stores older than this record have none and take the first name given.
+  void claim_campaign(const std::string& name);
   // Records a run as queued unless it is already known (then nothing changes).
   void enqueue(const StoredRun& run);
   void mark_running(const std::string& run_key);  // attempts + 1

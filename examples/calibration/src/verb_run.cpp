@@ -93,6 +93,7 @@ int run(Arguments raw) {
   const campaign::Campaign c = campaign::load_campaign(file);  // every check before any simulation
 
   campaign::RunStore store(store_file);
+  store.claim_campaign(c.name);
   const int interrupted = store.requeue_interrupted();
   campaign::ProgressDisplay display(args.flag("quiet"));
   if (interrupted > 0) display.message(fmt::format("{} run(s) were in flight when the campaign stopped; they are redone", interrupted));
