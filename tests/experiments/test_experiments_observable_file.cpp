@@ -213,6 +213,44 @@ records:
     CHECK(std::string(e.what()).find("bad.yaml:") == 0);
   }
 
+  TEST_CASE("a key given twice in a mapping is an error at its second line, not one value silently kept") {
+    // YAML parsers keep one of the two; which one is theirs to choose, so the file is ambiguous.
+    auto e = error_of(R"(source: physical
+records:
+  - experiment: rod-drop
+    observables:
+      insertion_depth:
+        value: 0.01931
+        sd: null
+        n: 8
+        value: 0.025
+        unit: m
+)");
+    CHECK(e.line() == 9);
+    CHECK(e.key() == "records[0].observables.insertion_depth.value");
+    CHECK(std::string(e.what()).find("bad.yaml:9:") == 0);
+    CHECK(std::string(e.what()).find("given twice") != std::string::npos);
+
+    e = error_of("source: physical\nsource: simulation\nrecords: []\n");
+    CHECK(e.line() == 2);
+    CHECK(e.key() == "source");
+    CHECK(std::string(e.what()).find("given twice") != std::string::npos);
+
+    e = error_of(R"(source: physical
+records:
+  - experiment: rod-drop
+    experiment: repose-funnel
+    observables:
+      insertion_depth: {value: 0.01931, sd: null, n: 8, unit: m}
+)");
+    CHECK(e.line() == 4);
+    CHECK(e.key() == "records[0].experiment");
+
+    e = error_of(std::string(good_physical).replace(std::string(good_physical).find("unit: m"), 7, "unit: m, n: 9"));
+    CHECK(e.line() == 6);
+    CHECK(e.key() == "records[0].observables.insertion_depth.n");
+  }
+
   TEST_CASE("the writer refuses what the reader would refuse") {
     ex::ObservableFile file = simulated();
     file.records[0].model.reset();

@@ -101,7 +101,9 @@ class Reader {
   void require_map(const YAML::Node& node, const std::string& key) const {
     if (!node.IsMap()) fail(node, key, "expected a mapping");
   }
-  // Checks that a mapping has only `allowed` keys and every `required` key.
+  // Checks that a mapping has only `allowed` keys, none twice, and every `required` key. A key
+  // given twice is refused at its second occurrence: yaml-cpp keeps both entries but node[key]
+  // reads only one of them, so the other value would be dropped without a word.
   void check_keys(const YAML::Node& node, const std::string& key, const std::set<std::string>& allowed,
                   const std::set<std::string>& required) const {
     require_map(node, key);
@@ -114,7 +116,7 @@ class Reader {
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
         fail(entry.first, path, fmt::format("unknown key; expected one of: {}", list));
       }
-      seen.insert(name);
+      if (!seen.insert(name).second) fail(entry.first, path, "given twice; give each key once");
     }
     for (const auto& r : required)
       if (!seen.count(r)) fail(node, key.empty() ? r : key + "." + r, "missing (required)");
