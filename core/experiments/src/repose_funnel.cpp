@@ -111,6 +111,17 @@ void derive_funnel(ResolvedParameters& p) {
   // The creation zone (the funnel's upper half) must hold a sphere.
   if (!(f.radius_at(f.outlet_height + 0.5 * f.height) > 2.2 * sizes.max_radius() && 0.5 * f.height > 2.2 * sizes.max_radius()))
     throw ParameterError(fmt::format("{}: the funnel ({} m high) is too small for {} m spheres", e, f.height, sizes.max_radius()));
+  // The run must be able to end with the pour: the source creates its last sphere at
+  // particles / generation_rate, which then falls at least from the creation zone's floor (half
+  // the funnel's height) out of the funnel. A shorter run measures a pile of fewer spheres than
+  // the record's particles says.
+  const double rate = p.number("generation_rate");
+  const double create_time = static_cast<double>(p.integer("particles")) / rate, fall_time = std::sqrt(f.height / p.number("gravity"));
+  if (!(p.number("max_time") > create_time + fall_time))
+    throw ParameterError(fmt::format("{}: max_time ({} s) ends the run before the pour: particles ({}) at generation_rate ({} 1/s) take {:.4g} s to "
+                                     "create, and the last sphere {:.3g} s more to fall out of the funnel; raise max_time above {:.4g} s (with "
+                                     "time for the pile to come to rest), or raise generation_rate",
+                                     e, p.number("max_time"), p.integer("particles"), rate, create_time, fall_time, create_time + fall_time));
 }
 
 // Radius (m) of the glued disc under the pile (see the top of the file).

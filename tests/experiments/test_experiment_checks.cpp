@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: MIT
+// Inputs that used to give a silently wrong measurement are refused with the keys to change,
+// before the run wherever the parameters alone decide it; and every configuration the
+// repository runs resolves as before.
+#include <doctest/doctest.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "support/contact_probe.hpp"
+#include "tilth/experiments/experiments.hpp"
+#include "tilth/experiments/pile_measurement.hpp"
+
+namespace ex = tilth::experiments;
+using tilth::Vec3;
+
+namespace {
+
+ex::ResolvedParameters resolve(const std::string& experiment, const ex::ParameterSet& set = {}) {
+  return ex::resolve_parameters(experiment, set);
+}
+
+// The ParameterError message resolving `set` gives; "" when it resolves.
+std::string refusal(const std::string& experiment, const ex::ParameterSet& set) {
+  try {
+    (void)resolve(experiment, set);
+  } catch (const ex::ParameterError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+// The settings of a campaign file, as the campaign runner hands them over ("key=value").
+ex::ParameterSet settings(std::initializer_list<const char*> assignments) {
+  ex::ParameterSet set;
+  for (const char* a : assignments) set.assign(a);
+  return set;
+}
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+}  // namespace
+
+TEST_SUITE("experiments") {
+  TEST_CASE("checks: every configuration the repository runs still resolves") {
+    // Sizes: the defaults, and the scales of the campaigns and tests (a slope lump below scale
+    // 0.2 is too narrow for its 3 mm spheres, as before).
+    const std::vector<std::pair<const char*, std::vector<double>>> scales = {
+        {"repose-funnel", {1.0, 0.5, 0.25, 0.2, 0.125, 0.1}},
+        {"rod-drop", {1.0, 0.5, 0.25, 0.2, 0.125, 0.1}},
+        {"slope-friction", {1.0, 0.5, 0.25, 0.2}}};
+    for (const auto& [name, list] : scales)
+      for (double scale : list) {
+        CAPTURE(name);
+        CAPTURE(scale);
+        CHECK(refusal(name, ex::ParameterSet().set("scale", scale)) == "");
+      }
+    // The psd effect of the diagnosis at its widest (size_spread 0.5 on 3 mm spheres).
+    const char* psd = "sieve_classes=0.0015:0.0025:0.25;0.0025:0.0035:0.5;0.0035:0.0045:0.25";
+    const std::vector<std::pair<const char*, ex::ParameterSet>> used = {
+        // examples/calibration/campaigns/diagnosis_dem_small.yaml, with the effects at their widest
+        {"repose-funnel", settings({"funnel_top_diameter=0.05", "funnel_outlet_diameter=0.022", "plate_size=0.15", "max_time=3",
+                                    "particles=500", "outlet_height=0.03"})},
+        {"repose-funnel", settings({"funnel_top_diameter=0.05", "funnel_outlet_diameter=0.022", "plate_size=0.15", "max_time=3",
+                                    "particles=1000", "outlet_height=0.04", "base_roughness=0.6"})},
+        {"repose-funnel", settings({"funnel_top_diameter=0.05", "funnel_outlet_diameter=0.022", "plate_size=0.15", "max_time=3",
+                                    "particles=1000", "outlet_height=0.04", "size_distribution=sieve", psd})},
+        {"rod-drop", settings({"container_diameter=0.035", "bed_depth=0.025", "drop_height=0.05"})},
+        {"rod-drop", settings({"container_diameter=0.035", "bed_depth=0.025", "drop_height=0.15", "base_roughness=0.6"})},
+        {"rod-drop", settings({"container_diameter=0.035", "bed_depth=0.025", "drop_height=0.15", "size_distribution=sieve", psd})},
+        {"slope-friction", settings({"scale=0.5", "tilt_rate=10", "initial_angle=8", "base_roughness=0.6"})},
+        {"slope-friction", settings({"scale=0.5", "tilt_rate=10", "initial_angle=8", "size_distribution=sieve", psd})},
+        // diagnosis_paper.yaml, paper_full.yaml
+        {"repose-funnel", settings({"particles=1500"})},
+        {"rod-drop", settings({"scale=0.25", "drop_height=0.15"})},
+        {"slope-friction", settings({"tilt_rate=4", "initial_angle=6"})},
+        // paper_small.yaml
+        {"repose-funnel", settings({"particles=800", "particle_radius=0.0025", "funnel_outlet_diameter=0.035", "generation_rate=8000",
+                                    "rest_speed=0.03", "max_time=3", "toe_exclusion_height=0.0025"})},
+        // tests/calibration/data: diagnosis_dem_tiny.yaml, tiny_campaign.yaml
+        {"repose-funnel", settings({"particles=500", "toe_exclusion_height=0.002"})},
+        {"slope-friction", settings({"lump_particles=40", "tilt_rate=6", "initial_angle=8", "surface_energy=0"})},
+        {"repose-funnel", settings({"particles=300", "particle_radius=0.003", "funnel_outlet_diameter=0.04", "generation_rate=30000",
+                                    "rest_speed=0.05", "max_time=1.0", "outlet_height=0.06", "toe_exclusion_height=0.002"})},
+        {"rod-drop", settings({"scale=0.1", "particle_radius=0.0025"})},
+        // tests/experiments
+        {"repose-funnel", settings({"particles=800", "outlet_height=0.03", "generation_rate=20000"})},
+        {"repose-funnel", settings({"particles=10", "outlet_height=0.03", "generation_rate=20000", "base_roughness=0.5", "max_time=1"})},
+        {"rod-drop", settings({"scale=0.05", "container_diameter=0.025", "base_roughness=0.5"})},
+        {"slope-friction", settings({"lump_particles=30", "initial_angle=20", "max_angle=22", "tilt_rate=20"})},
+    };
+    for (const auto& [name, set] : used) {
+      CAPTURE(name);
+      CHECK(refusal(name, set) == "");
+    }
+  }
+
+  TEST_CASE("checks, repose-funnel: max_time must leave the source time to create every sphere and the last one to fall out") {
+    // 24,000 spheres at 2,000 per second take 12 s; the last needs sqrt(h / g) more to leave the
+    // funnel's creation zone (h = 52 mm: 0.073 s).
+    const std::string short_run = refusal("repose-funnel", ex::ParameterSet().set("max_time", 10.0));
+    CAPTURE(short_run);
+    for (const char* part : {"max_time (10 s)", "particles (24000)", "generation_rate (2000 1/s)", "12.07"}) CHECK(contains(short_run, part));
+    CHECK(refusal("repose-funnel", ex::ParameterSet().set("max_time", 12.0)) != "");
+    CHECK(refusal("repose-funnel", ex::ParameterSet().set("max_time", 12.1)) == "");
+    // The paper's 18 s at twice the paper's pile: refused, with the remedy.
+    const std::string twice = refusal("repose-funnel", ex::ParameterSet().set("scale", 2.0));
+    CHECK(contains(twice, "particles (48000)"));
+    CHECK(contains(twice, "raise max_time"));
+    CHECK(refusal("repose-funnel", ex::ParameterSet().set("scale", 2.0).set("generation_rate", 4000.0)) == "");
+  }
+}
