@@ -40,6 +40,12 @@ ex::ParameterSet settings(std::initializer_list<const char*> assignments) {
   return set;
 }
 
+ex::RunOptions quiet() {
+  ex::RunOptions options;
+  options.plugins = tilth::testing::build_tree_plugins();
+  return options;
+}
+
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 }  // namespace
@@ -111,5 +117,23 @@ TEST_SUITE("experiments") {
     CHECK(contains(twice, "particles (48000)"));
     CHECK(contains(twice, "raise max_time"));
     CHECK(refusal("repose-funnel", ex::ParameterSet().set("scale", 2.0).set("generation_rate", 4000.0)) == "");
+  }
+
+  TEST_CASE("checks, repose-funnel: a toe exclusion above any fit window is refused before the run, by key") {
+    // No pile below a 100 mm outlet is taller than 100 mm plus a sphere radius.
+    const std::string e = refusal("repose-funnel", ex::ParameterSet().set("toe_exclusion_height", 0.1));
+    CAPTURE(e);
+    for (const char* part : {"toe_exclusion_height (0.1 m)", "fit_window_high (0.9)", "outlet_height (0.1 m)"}) CHECK(contains(e, part));
+    CHECK(refusal("repose-funnel", ex::ParameterSet().set("toe_exclusion_height", 0.08)) == "");
+    CHECK(refusal("repose-funnel", ex::ParameterSet().set("toe_exclusion_height", 0.08).set("fit_window_high", 0.7)) != "");
+  }
+
+  TEST_CASE("checks, repose-funnel: a pile lower than the toe exclusion allows is reported by key") {
+    // 300 spheres from a 30 mm outlet make a pile about 9 mm high: 20 mm of toe exclusion leave
+    // no fit window. (The derivation cannot know the pile's height; the run can.)
+    const auto set =
+        ex::ParameterSet().set("particles", 300.0).set("outlet_height", 0.03).set("generation_rate", 20000.0).set("toe_exclusion_height", 0.02);
+    CHECK_THROWS_WITH_AS(ex::run_experiment("repose-funnel", set, 2, quiet()),
+                         doctest::Contains("is empty: lower toe_exclusion_height (0.02 m) below"), tilth::Error);
   }
 }

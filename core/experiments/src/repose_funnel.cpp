@@ -122,6 +122,16 @@ void derive_funnel(ResolvedParameters& p) {
                                      "create, and the last sphere {:.3g} s more to fall out of the funnel; raise max_time above {:.4g} s (with "
                                      "time for the pile to come to rest), or raise generation_rate",
                                      e, p.number("max_time"), p.integer("particles"), rate, create_time, fall_time, create_time + fall_time));
+  // The pile is spheres below the outlet, so it is never taller than outlet_height plus a
+  // sphere radius (the sector fit's height is that of the highest sphere top): a toe exclusion at
+  // or above fit_window_high of that leaves every fit window empty, which the run would find out
+  // only at its end.
+  const double tallest = f.outlet_height + sizes.max_radius();
+  if (!(p.number("fit_window_high") * tallest > p.number("toe_exclusion_height")))
+    throw ParameterError(fmt::format("{}: toe_exclusion_height ({} m) leaves no flank fit window: no pile below outlet_height ({} m) is taller than "
+                                     "{:.4g} m, and fit_window_high ({}) of that is {:.4g} m; lower toe_exclusion_height or raise outlet_height",
+                                     e, p.number("toe_exclusion_height"), f.outlet_height, tallest, p.number("fit_window_high"),
+                                     p.number("fit_window_high") * tallest));
 }
 
 // Radius (m) of the glued disc under the pile (see the top of the file).
@@ -221,6 +231,19 @@ ExperimentResult run_funnel(const ResolvedParameters& p, std::uint64_t seed, con
   if (sim.sources_finished() && poured < created)
     result.notes.push_back(fmt::format("{} of {} spheres left the plate and were removed", created - poured, created));
   if (centres.size() < 10) throw Error(fmt::format("repose-funnel: only {} spheres reached the plate; there is no pile to measure", centres.size()));
+
+  // The sector fit takes the pile's height as its highest sphere top, and its window is empty when
+  // the toe exclusion reaches fit_window_high of it: the measurement would fail then without
+  // naming a key, so the same test (the same numbers) comes first, by key.
+  double pile_top = 0.0;
+  for (std::size_t k = 0; k < centres.size(); ++k) pile_top = std::max(pile_top, centres[k].z() + radii[k]);
+  const double toe = p.number("toe_exclusion_height");
+  if (!(p.number("fit_window_high") * pile_top > std::max(p.number("fit_window_low") * pile_top, toe)))
+    throw Error(fmt::format("repose-funnel: the pile of {} spheres could not be measured: it is {:.4g} m high, so its flank fit window "
+                            "(fit_window_low ({}) to fit_window_high ({}) of the height, above the toe exclusion) is empty: lower "
+                            "toe_exclusion_height ({} m) below {:.4g} m, or pour a taller pile (more particles)",
+                            centres.size(), pile_top, p.number("fit_window_low"), p.number("fit_window_high"), toe,
+                            p.number("fit_window_high") * pile_top));
 
   SimulatedPileOptions measure;
   measure.view.axis = Eigen::Vector2d(0.0, 0.0);
