@@ -119,6 +119,22 @@ TEST_SUITE("experiments") {
     CHECK(refusal("repose-funnel", ex::ParameterSet().set("scale", 2.0).set("generation_rate", 4000.0)) == "");
   }
 
+  TEST_CASE("checks, repose-funnel: a rough base needs room for its glued disc on the plate") {
+    // A small funnel over a 30 mm plate: the glued disc's centres would lie within
+    // 15 mm - 20 mm < 0 of the axis.
+    const auto small = ex::ParameterSet().set("plate_size", 0.03).set("funnel_top_diameter", 0.025).set("funnel_half_angle", 5.0);
+    CHECK(refusal("repose-funnel", small) == "");  // smooth: no disc
+    auto rough = small;
+    rough.set("base_roughness", 0.5).set("base_roughness_radius", 0.02);
+    const std::string e = refusal("repose-funnel", rough);
+    CAPTURE(e);
+    for (const char* part : {"plate_size (0.03 m)", "base_roughness_radius (0.02 m)", "plate_size / 2 (0.015 m)"}) CHECK(contains(e, part));
+    rough.set("base_roughness_radius", 0.014);  // a disc 1 mm in radius: no sphere of 14 mm is laid on it
+    CHECK(contains(refusal("repose-funnel", rough), "reaches 0.001 m from the axis"));
+    rough.set("base_roughness_radius", 0.004);
+    CHECK(refusal("repose-funnel", rough) == "");
+  }
+
   TEST_CASE("checks, repose-funnel: a toe exclusion above any fit window is refused before the run, by key") {
     // No pile below a 100 mm outlet is taller than 100 mm plus a sphere radius.
     const std::string e = refusal("repose-funnel", ex::ParameterSet().set("toe_exclusion_height", 0.1));

@@ -90,6 +90,14 @@ Funnel funnel_of(const ResolvedParameters& p) {
   return {r0, r1, (r1 - r0) / std::tan(p.number("funnel_half_angle") * degree), p.number("outlet_height")};
 }
 
+// Radius (m) of the glued disc under the pile (see the top of the file).
+double rough_patch_radius(const ResolvedParameters& p, const SizeDistribution& sizes) {
+  const double pile_volume = static_cast<double>(p.integer("particles")) * mean_sphere_volume(sizes) / loosest_pile_packing;  // m^3
+  const double cone_radius = std::cbrt(3.0 * pile_volume / (std::numbers::pi * std::tan(lowest_repose_angle)));
+  const double wanted = 1.25 * cone_radius + 8.0 * mean_sphere_radius(sizes);
+  return std::min(wanted, 0.5 * p.number("plate_size") - p.number("base_roughness_radius"));
+}
+
 void derive_funnel(ResolvedParameters& p) {
   const std::string& e = p.experiment();
   if (!p.has_value("particles")) p.derive("particles", std::round(paper_particles * p.number("scale")), "scale");
@@ -132,14 +140,18 @@ void derive_funnel(ResolvedParameters& p) {
                                      "{:.4g} m, and fit_window_high ({}) of that is {:.4g} m; lower toe_exclusion_height or raise outlet_height",
                                      e, p.number("toe_exclusion_height"), f.outlet_height, tallest, p.number("fit_window_high"),
                                      p.number("fit_window_high") * tallest));
-}
-
-// Radius (m) of the glued disc under the pile (see the top of the file).
-double rough_patch_radius(const ResolvedParameters& p, const SizeDistribution& sizes) {
-  const double pile_volume = static_cast<double>(p.integer("particles")) * mean_sphere_volume(sizes) / loosest_pile_packing;  // m^3
-  const double cone_radius = std::cbrt(3.0 * pile_volume / (std::numbers::pi * std::tan(lowest_repose_angle)));
-  const double wanted = 1.25 * cone_radius + 8.0 * mean_sphere_radius(sizes);
-  return std::min(wanted, 0.5 * p.number("plate_size") - p.number("base_roughness_radius"));
+  // A rough base's glued disc must exist and hold a sphere: its radius is bounded by the plate
+  // less one glued radius, and rough_base_layout would lay none (a smooth plate in a record
+  // that says rough) or refuse an empty disc at the start of the run.
+  if (p.number("base_roughness") > 0.0) {
+    const double glued = p.number("base_roughness_radius"), disc = rough_patch_radius(p, sizes);
+    const double spheres = p.number("base_roughness") * BasePatch::disc(disc).area() / (std::numbers::pi * glued * glued);
+    if (!(disc > 0.0) || std::llround(spheres) == 0)
+      throw ParameterError(fmt::format("{}: the glued base has no room: its disc under the pile reaches {:.4g} m from the axis (at most "
+                                       "plate_size ({} m) / 2 - base_roughness_radius ({} m)) and holds no glued sphere at base_roughness ({}); "
+                                       "use a base_roughness_radius well below plate_size / 2 ({} m), or a larger plate_size",
+                                       e, disc, p.number("plate_size"), glued, p.number("base_roughness"), 0.5 * p.number("plate_size")));
+  }
 }
 
 ExperimentResult run_funnel(const ResolvedParameters& p, std::uint64_t seed, const RunOptions& options) {
