@@ -152,4 +152,20 @@ TEST_SUITE("experiments") {
     CHECK_THROWS_WITH_AS(ex::run_experiment("repose-funnel", set, 2, quiet()),
                          doctest::Contains("is empty: lower toe_exclusion_height (0.02 m) below"), tilth::Error);
   }
+
+  TEST_CASE("checks, repose-funnel: the bulk-density core must stay inside the cone") {
+    // On a cone of base radius R and height H the core cylinder's rim (radius fR R) meets the
+    // flank at (1 - fR) H: a top fraction fT above 1 - fR counts air as pile.
+    const std::string e = refusal("repose-funnel", ex::ParameterSet().set("core_radius_fraction", 0.6).set("core_top_fraction", 0.5));
+    CAPTURE(e);
+    for (const char* part : {"core_radius_fraction (0.6)", "core_top_fraction (0.5)"}) CHECK(contains(e, part));
+    CHECK(refusal("repose-funnel", ex::ParameterSet().set("core_radius_fraction", 0.3).set("core_top_fraction", 0.7)) == "");
+    CHECK(refusal("repose-funnel", ex::ParameterSet().set("core_radius_fraction", 0.7).set("core_top_fraction", 0.3)) == "");
+    // The operator itself refuses it too.
+    ex::SimulatedPileOptions options;
+    options.core_radius_fraction = 0.8;
+    options.core_top_fraction = 0.5;
+    CHECK_THROWS_WITH_AS((void)ex::measure_simulated_pile(std::vector<Vec3>{Vec3(0.0, 0.0, 1e-3)}, std::vector<double>{1e-3}, options),
+                         doctest::Contains("core_radius_fraction + core_top_fraction"), tilth::Error);
+  }
 }

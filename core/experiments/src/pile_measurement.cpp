@@ -704,6 +704,13 @@ PileMeasurement measure_simulated_pile(std::span<const Vec3> centres, std::span<
     throw Error(fmt::format("pile measurement: the core fractions must lie in (0, 1], not radius {} and top {}",
                             options.core_radius_fraction, options.core_top_fraction));
   }
+  // On a cone the flank stands at (1 - radius fraction) of the height above the core's rim: a
+  // higher top would count the air over the rim as pile.
+  if (options.core_radius_fraction + options.core_top_fraction > 1.0 + 1e-12) {
+    throw Error(fmt::format("pile measurement: core_radius_fraction + core_top_fraction must be at most 1 (the core's rim "
+                            "inside the cone), not {} + {}",
+                            options.core_radius_fraction, options.core_top_fraction));
+  }
   const Silhouette silhouette = render_pile_silhouette(centres, radii, options.view);
   ProfileMeasurement profile = measure_profile(silhouette, profile_options);
   SectorMeasurement sectors = fit_surface_sectors(centres, radii, options.view.axis, options.view.base_height,

@@ -140,6 +140,15 @@ void derive_funnel(ResolvedParameters& p) {
                                      "{:.4g} m, and fit_window_high ({}) of that is {:.4g} m; lower toe_exclusion_height or raise outlet_height",
                                      e, p.number("toe_exclusion_height"), f.outlet_height, tallest, p.number("fit_window_high"),
                                      p.number("fit_window_high") * tallest));
+  // The bulk-density core, a cylinder of core_radius_fraction of the base radius up to
+  // core_top_fraction of the height, lies inside the cone only while its rim's top does: on a
+  // cone the flank at that radius stands at (1 - core_radius_fraction) of the height. (A hair of
+  // tolerance for fractions written in decimals that add up to 1.)
+  const double core_r = p.number("core_radius_fraction"), core_h = p.number("core_top_fraction");
+  if (core_r + core_h > 1.0 + 1e-12)
+    throw ParameterError(fmt::format("{}: core_radius_fraction ({}) + core_top_fraction ({}) exceed 1: the core cylinder's rim would reach above "
+                                     "the pile's flank and count air as pile; keep their sum at most 1 (the defaults 0.5 and 0.5)",
+                                     e, core_r, core_h));
   // A rough base's glued disc must exist and hold a sphere: its radius is bounded by the plate
   // less one glued radius, and rough_base_layout would lay none (a smooth plate in a record
   // that says rough) or refuse an empty disc at the start of the run.

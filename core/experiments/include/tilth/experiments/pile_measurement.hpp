@@ -238,6 +238,7 @@ struct SimulatedPileOptions {
   double particle_density = not_measured;  // kg/m^3 of the solid; NaN = report no bulk density
   double core_radius_fraction = 0.5;       // of the base radius
   double core_top_fraction = 0.5;          // of the pile height; the core starts at the toe exclusion height
+  // (The two add up to at most 1: on a cone the rim's top then stays under the flank.)
 };
 
 // The whole operator on a simulated pile: silhouette fit, sector fit and core packing.
