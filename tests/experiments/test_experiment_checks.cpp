@@ -168,4 +168,20 @@ TEST_SUITE("experiments") {
     CHECK_THROWS_WITH_AS((void)ex::measure_simulated_pile(std::vector<Vec3>{Vec3(0.0, 0.0, 1e-3)}, std::vector<double>{1e-3}, options),
                          doctest::Contains("core_radius_fraction + core_top_fraction"), tilth::Error);
   }
+
+  TEST_CASE("checks, rod-drop: surface_radius must hold the columns around the axis and stay off the wall") {
+    // 1.5 mm spheres: the columns are 3 mm wide; below about one diameter there are none or few.
+    const std::string small = refusal("rod-drop", ex::ParameterSet().set("surface_radius", 0.003));
+    CAPTURE(small);
+    CHECK(contains(small, "surface_radius (0.003 m)"));
+    CHECK(contains(small, "0.00315"));
+    CHECK(refusal("rod-drop", ex::ParameterSet().set("surface_radius", 0.004)) == "");
+    // The surface circle is fixed (10 mm) while the container shrinks with scale^(1/3): at
+    // scale 0.05 the container's radius is 11.05 mm, less a sphere radius 9.55 mm.
+    const std::string wall = refusal("rod-drop", ex::ParameterSet().set("scale", 0.05));
+    CAPTURE(wall);
+    for (const char* part : {"surface_radius (0.01 m)", "container_diameter (0.0221", "0.00955"}) CHECK(contains(wall, part));
+    CHECK(refusal("rod-drop", ex::ParameterSet().set("scale", 0.05).set("surface_radius", 0.009)) == "");
+    CHECK(refusal("rod-drop", ex::ParameterSet().set("surface_radius", 0.029)) != "");
+  }
 }

@@ -111,6 +111,23 @@ void derive_rod(ResolvedParameters& p) {
     throw ParameterError(fmt::format("{}: bed_depth ({} m) must be at least three sphere diameters ({} m)", e, p.number("bed_depth"), 3.0 * d));
   if (!(p.number("rod_length") >= p.number("rod_diameter")))
     throw ParameterError(fmt::format("{}: rod_length ({} m) must be at least rod_diameter ({} m)", e, p.number("rod_length"), p.number("rod_diameter")));
+  // The surface is measured over columns one mean diameter wide whose centres lie within
+  // surface_radius of the axis (bed_surface). The circle is fixed while the container follows
+  // scale^(1/3), so check it against both: it must take in the columns around the axis (their
+  // centres lie 1.41 mean radii from it; about one diameter takes in those four at least), and
+  // stay inside the space the sphere centres fill, the container's radius less a sphere radius,
+  // or the mean takes in the columns along the wall.
+  const double surface = p.number("surface_radius"), r_mean = mean_sphere_radius(sizes);
+  if (!(surface > 2.1 * r_mean))
+    throw ParameterError(fmt::format("{}: surface_radius ({} m) must exceed about one mean sphere diameter (2.1 x {} m = {:.4g} m), so that the "
+                                     "surface height is a mean over the columns around the axis; raise surface_radius",
+                                     e, surface, r_mean, 2.1 * r_mean));
+  const double inside = 0.5 * p.number("container_diameter") - sizes.max_radius();
+  if (!(surface < inside))
+    throw ParameterError(fmt::format("{}: surface_radius ({} m) must be below the container's radius less a sphere radius ({:.4g} m, from "
+                                     "container_diameter ({} m)), or the surface height takes in the columns along the wall; lower "
+                                     "surface_radius or widen the container (container_diameter or scale)",
+                                     e, surface, inside, p.number("container_diameter")));
 }
 
 // A bed world: the soil model plus the container (and its rough floor, if asked for).
