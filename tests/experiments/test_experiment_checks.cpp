@@ -184,4 +184,15 @@ TEST_SUITE("experiments") {
     CHECK(refusal("rod-drop", ex::ParameterSet().set("scale", 0.05).set("surface_radius", 0.009)) == "");
     CHECK(refusal("rod-drop", ex::ParameterSet().set("surface_radius", 0.029)) != "");
   }
+
+  TEST_CASE("checks, rod-drop: a drop height that would start the rod's tip inside a grain is refused") {
+    // A small bed (about 140 spheres): 0.1 mm above the mean surface is below the top of the
+    // highest grain under the rod.
+    const auto set = ex::ParameterSet()
+                         .set("container_diameter", 0.02)
+                         .set("bed_depth", 0.01)
+                         .set("surface_radius", 0.006)
+                         .set("drop_height", 1e-4);
+    CHECK_THROWS_WITH_AS(ex::run_experiment("rod-drop", set, 1, quiet()), doctest::Contains("drop_height (0.0001 m)"), tilth::Error);
+  }
 }

@@ -303,17 +303,24 @@ ExperimentResult run_rod(const ResolvedParameters& p, std::uint64_t seed, const 
   // --- the drop ---
   const double g = p.number("gravity"), drop_height = p.number("drop_height");
   double tip_start = surface_height + drop_height, speed_start = 0.0;
+  double highest = surface_height;  // the highest sphere the rod's end can meet
+  for (std::size_t k = 0; k < particles.size(); ++k)
+    if (!is_glued(particles, k) && std::hypot(particles.position[k].x(), particles.position[k].y()) < rod_radius + particles.radius[k])
+      highest = std::max(highest, particles.position[k].z() + particles.radius[k]);
   if (p.text("release") == "near_surface") {
-    double highest = surface_height;  // the highest sphere the rod's end can meet
-    for (std::size_t k = 0; k < particles.size(); ++k)
-      if (!is_glued(particles, k) && std::hypot(particles.position[k].x(), particles.position[k].y()) < rod_radius + particles.radius[k])
-        highest = std::max(highest, particles.position[k].z() + particles.radius[k]);
     const double clearance = highest + 0.25 * r_mean - surface_height;
     if (clearance < drop_height) {
       tip_start = surface_height + clearance;
       speed_start = std::sqrt(2.0 * g * (drop_height - clearance));
     }
   }
+  // drop_height is measured from the mean surface, and a grain under the rod may stand higher: a
+  // tip starting below its top would start inside it, pushed out by a spurious overlap force.
+  // Only the settled bed tells, so this is checked here rather than with the parameters.
+  if (tip_start < highest)
+    throw Error(fmt::format("rod-drop: drop_height ({} m) would start the rod's tip inside a grain: the highest sphere under the rod reaches "
+                            "{:.3g} m above the mean bed surface; use a drop_height of at least that",
+                            drop_height, highest - surface_height));
   {
     GeometryBody& body = sim.geometry()[rod_id];
     RigidBodyDynamics dynamics;
