@@ -1,7 +1,11 @@
 // SPDX-License-Identifier: MIT
-// Inputs that used to give a silently wrong measurement are refused with the keys to change,
-// before the run wherever the parameters alone decide it; and every configuration the
-// repository runs resolves as before.
+// Inputs that used to give a silently wrong measurement are refused with the keys to change:
+// before the run where the parameters alone decide it (a funnel run shorter than its pour, a
+// rough base with no room on the plate, a fit window no pile below the outlet can open, a core
+// cylinder whose rim leaves the cone, a surface circle too small or reaching the container
+// wall), after the pour where the settled bed decides it (a rod tip that would start inside a
+// grain). A lump poured taller than the slope's world keeps every sphere. And every
+// configuration the repository runs resolves as before.
 #include <doctest/doctest.h>
 
 #include <cstdint>
@@ -47,6 +51,29 @@ ex::RunOptions quiet() {
 }
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+// Stops a run after `limit` steps (by throwing Stopped), noting how many spheres it held and
+// whether every centre lay inside the world box at every step.
+struct Stopped {};
+class StopAfter : public tilth::Observer {
+ public:
+  explicit StopAfter(std::uint64_t limit) : limit_(limit) {}
+  void on_step(const tilth::Simulation& simulation) override {
+    const auto& particles = simulation.particles();
+    held = particles.size();
+    if (const auto& box = simulation.settings().domain)
+      for (std::size_t k = 0; k < particles.size(); ++k)
+        inside = inside && (particles.position[k].array() >= box->first.array()).all() &&
+                 (particles.position[k].array() <= box->second.array()).all();
+    if (++steps_ == limit_) throw Stopped{};
+  }
+  std::size_t held = 0;  // spheres at the latest step
+  bool inside = true;
+
+ private:
+  std::uint64_t limit_;
+  std::uint64_t steps_ = 0;
+};
 
 }  // namespace
 
@@ -194,5 +221,16 @@ TEST_SUITE("experiments") {
                          .set("surface_radius", 0.006)
                          .set("drop_height", 1e-4);
     CHECK_THROWS_WITH_AS(ex::run_experiment("rod-drop", set, 1, quiet()), doctest::Contains("drop_height (0.0001 m)"), tilth::Error);
+  }
+
+  TEST_CASE("checks, slope-friction: a lump poured taller than the plate's world keeps every sphere") {
+    // 1000 spheres of 1.5 mm in the default 18 mm mould: a cloud 0.33 m high, above the world
+    // box the tilting plate needs (0.27 m); the box is raised over it.
+    auto watch = std::make_shared<StopAfter>(400);
+    ex::RunOptions options = quiet();
+    options.observers.push_back(watch);
+    CHECK_THROWS_AS(ex::run_experiment("slope-friction", ex::ParameterSet().set("lump_particles", 1000.0), 1, options), Stopped);
+    CHECK(watch->held == 1000);
+    CHECK(watch->inside);
   }
 }

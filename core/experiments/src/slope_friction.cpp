@@ -246,6 +246,10 @@ ExperimentResult run_slope(const ResolvedParameters& p, std::uint64_t seed, cons
   mould.shape = make_cylinder(mould_radius, cloud.region.z_max + 2.0 * r_max, false);
   mould.material = mould_id;
   const GeometryId mould_geometry = sim.add_geometry(mould);
+  // The world box (reach on every side) must hold the cloud, or the core deletes the spheres
+  // created above it: a tall lump (1000 spheres in the default mould: a 0.33 m cloud) would lose
+  // a third. Raised only where it would cut the cloud, so every other scene keeps its box.
+  if (cloud.region.z_max + 3.0 * r_max > reach) sim.settings().domain->second.z() = cloud.region.z_max + 3.0 * r_max;
   sim.add_source(make_insertion(cloud, seed), world.soil);
   attach_observers(sim, options, "lump_and_tilt", std::nullopt, result);
   // At rest: no sphere faster than settle_speed and the lump creeping at a tenth of sliding_speed.
