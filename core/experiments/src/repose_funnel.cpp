@@ -90,6 +90,14 @@ Funnel funnel_of(const ResolvedParameters& p) {
   return {r0, r1, (r1 - r0) / std::tan(p.number("funnel_half_angle") * degree), p.number("outlet_height")};
 }
 
+// Radius (m) of the glued disc under the pile (see the top of the file).
+double rough_patch_radius(const ResolvedParameters& p, const SizeDistribution& sizes) {
+  const double pile_volume = static_cast<double>(p.integer("particles")) * mean_sphere_volume(sizes) / loosest_pile_packing;  // m^3
+  const double cone_radius = std::cbrt(3.0 * pile_volume / (std::numbers::pi * std::tan(lowest_repose_angle)));
+  const double wanted = 1.25 * cone_radius + 8.0 * mean_sphere_radius(sizes);
+  return std::min(wanted, 0.5 * p.number("plate_size") - p.number("base_roughness_radius"));
+}
+
 void derive_funnel(ResolvedParameters& p) {
   const std::string& e = p.experiment();
   if (!p.has_value("particles")) p.derive("particles", std::round(paper_particles * p.number("scale")), "scale");
@@ -111,14 +119,48 @@ void derive_funnel(ResolvedParameters& p) {
   // The creation zone (the funnel's upper half) must hold a sphere.
   if (!(f.radius_at(f.outlet_height + 0.5 * f.height) > 2.2 * sizes.max_radius() && 0.5 * f.height > 2.2 * sizes.max_radius()))
     throw ParameterError(fmt::format("{}: the funnel ({} m high) is too small for {} m spheres", e, f.height, sizes.max_radius()));
-}
-
-// Radius (m) of the glued disc under the pile (see the top of the file).
-double rough_patch_radius(const ResolvedParameters& p, const SizeDistribution& sizes) {
-  const double pile_volume = static_cast<double>(p.integer("particles")) * mean_sphere_volume(sizes) / loosest_pile_packing;  // m^3
-  const double cone_radius = std::cbrt(3.0 * pile_volume / (std::numbers::pi * std::tan(lowest_repose_angle)));
-  const double wanted = 1.25 * cone_radius + 8.0 * mean_sphere_radius(sizes);
-  return std::min(wanted, 0.5 * p.number("plate_size") - p.number("base_roughness_radius"));
+  // The run must be able to end with the pour: the source creates its last sphere at
+  // particles / generation_rate, which then falls at least from the creation zone's floor (half
+  // the funnel's height) out of the funnel. A shorter run measures a pile of fewer spheres than
+  // the record's particles says.
+  const double rate = p.number("generation_rate");
+  const double create_time = static_cast<double>(p.integer("particles")) / rate, fall_time = std::sqrt(f.height / p.number("gravity"));
+  if (!(p.number("max_time") > create_time + fall_time))
+    throw ParameterError(fmt::format("{}: max_time ({} s) ends the run before the pour: particles ({}) at generation_rate ({} 1/s) take {:.4g} s to "
+                                     "create, and the last sphere {:.3g} s more to fall out of the funnel; raise max_time above {:.4g} s (with "
+                                     "time for the pile to come to rest), or raise generation_rate",
+                                     e, p.number("max_time"), p.integer("particles"), rate, create_time, fall_time, create_time + fall_time));
+  // The pile is spheres below the outlet, so it is never taller than outlet_height plus a
+  // sphere radius (the sector fit's height is that of the highest sphere top): a toe exclusion at
+  // or above fit_window_high of that leaves every fit window empty, which the run would find out
+  // only at its end.
+  const double tallest = f.outlet_height + sizes.max_radius();
+  if (!(p.number("fit_window_high") * tallest > p.number("toe_exclusion_height")))
+    throw ParameterError(fmt::format("{}: toe_exclusion_height ({} m) leaves no flank fit window: no pile below outlet_height ({} m) is taller than "
+                                     "{:.4g} m, and fit_window_high ({}) of that is {:.4g} m; lower toe_exclusion_height or raise outlet_height",
+                                     e, p.number("toe_exclusion_height"), f.outlet_height, tallest, p.number("fit_window_high"),
+                                     p.number("fit_window_high") * tallest));
+  // The bulk-density core, a cylinder of core_radius_fraction of the base radius up to
+  // core_top_fraction of the height, lies inside the cone only while its rim's top does: on a
+  // cone the flank at that radius stands at (1 - core_radius_fraction) of the height. (A hair of
+  // tolerance for fractions written in decimals that add up to 1.)
+  const double core_r = p.number("core_radius_fraction"), core_h = p.number("core_top_fraction");
+  if (core_r + core_h > 1.0 + 1e-12)
+    throw ParameterError(fmt::format("{}: core_radius_fraction ({}) + core_top_fraction ({}) exceed 1: the core cylinder's rim would reach above "
+                                     "the pile's flank and count air as pile; keep their sum at most 1 (the defaults 0.5 and 0.5)",
+                                     e, core_r, core_h));
+  // A rough base's glued disc must exist and hold a sphere: its radius is bounded by the plate
+  // less one glued radius, and rough_base_layout would lay none (a smooth plate in a record
+  // that says rough) or refuse an empty disc at the start of the run.
+  if (p.number("base_roughness") > 0.0) {
+    const double glued = p.number("base_roughness_radius"), disc = rough_patch_radius(p, sizes);
+    const double spheres = p.number("base_roughness") * BasePatch::disc(disc).area() / (std::numbers::pi * glued * glued);
+    if (!(disc > 0.0) || std::llround(spheres) == 0)
+      throw ParameterError(fmt::format("{}: the glued base has no room: its disc under the pile reaches {:.4g} m from the axis (at most "
+                                       "plate_size ({} m) / 2 - base_roughness_radius ({} m)) and holds no glued sphere at base_roughness ({}); "
+                                       "use a base_roughness_radius well below plate_size / 2 ({} m), or a larger plate_size",
+                                       e, disc, p.number("plate_size"), glued, p.number("base_roughness"), 0.5 * p.number("plate_size")));
+  }
 }
 
 ExperimentResult run_funnel(const ResolvedParameters& p, std::uint64_t seed, const RunOptions& options) {
@@ -210,6 +252,19 @@ ExperimentResult run_funnel(const ResolvedParameters& p, std::uint64_t seed, con
   if (sim.sources_finished() && poured < created)
     result.notes.push_back(fmt::format("{} of {} spheres left the plate and were removed", created - poured, created));
   if (centres.size() < 10) throw Error(fmt::format("repose-funnel: only {} spheres reached the plate; there is no pile to measure", centres.size()));
+
+  // The sector fit takes the pile's height as its highest sphere top, and its window is empty when
+  // the toe exclusion reaches fit_window_high of it: the measurement would fail then without
+  // naming a key, so the same test (the same numbers) comes first, by key.
+  double pile_top = 0.0;
+  for (std::size_t k = 0; k < centres.size(); ++k) pile_top = std::max(pile_top, centres[k].z() + radii[k]);
+  const double toe = p.number("toe_exclusion_height");
+  if (!(p.number("fit_window_high") * pile_top > std::max(p.number("fit_window_low") * pile_top, toe)))
+    throw Error(fmt::format("repose-funnel: the pile of {} spheres could not be measured: it is {:.4g} m high, so its flank fit window "
+                            "(fit_window_low ({}) to fit_window_high ({}) of the height, above the toe exclusion) is empty: lower "
+                            "toe_exclusion_height ({} m) below {:.4g} m, or pour a taller pile (more particles)",
+                            centres.size(), pile_top, p.number("fit_window_low"), p.number("fit_window_high"), toe,
+                            p.number("fit_window_high") * pile_top));
 
   SimulatedPileOptions measure;
   measure.view.axis = Eigen::Vector2d(0.0, 0.0);
