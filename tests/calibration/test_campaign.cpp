@@ -112,6 +112,15 @@ fs::path reference() {
   return dir;
 }
 
+// A fresh output folder `name` holding a copy of the reference campaign's store.
+fs::path with_reference_store(const std::string& name) {
+  const fs::path dir = work / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(reference() / "runs.sqlite", dir / "runs.sqlite");
+  return dir;
+}
+
 void check_same_report(const fs::path& a, const fs::path& b) {
   CHECK(read_text_file(a / "report.md") == read_text_file(b / "report.md"));
   CHECK(read_text_file(a / "report.html") == read_text_file(b / "report.html"));
@@ -160,10 +169,7 @@ TEST_SUITE("campaign") {
 
   TEST_CASE("running the same campaign again reuses every stored run") {
     const fs::path dir = reference();
-    const fs::path again = work / "again";
-    fs::remove_all(again);
-    fs::create_directories(again);
-    fs::copy_file(dir / "runs.sqlite", again / "runs.sqlite");
+    const fs::path again = with_reference_store("again");
     const Result r = calibrate({"run", tiny_campaign.string(), "--out", again.string(), "--resume"}, work / "again.log");
     REQUIRE_MESSAGE(r.status == 0, r.err);
     CHECK_MESSAGE(r.err.find("0 simulated, 34 from the store") != std::string::npos, r.err);
@@ -171,11 +177,7 @@ TEST_SUITE("campaign") {
   }
 
   TEST_CASE("a store holding another campaign's runs is refused") {
-    const fs::path dir = reference();
-    const fs::path other = work / "other-campaign";
-    fs::remove_all(other);
-    fs::create_directories(other);
-    fs::copy_file(dir / "runs.sqlite", other / "runs.sqlite");
+    const fs::path other = with_reference_store("other-campaign");
     const fs::path file = variant("renamed", "name: tiny", "name: tiny-other");
     const Result r = calibrate({"run", file.string(), "--out", other.string(), "--resume", "--quiet"}, work / "other-campaign.log");
     CHECK(r.status == 1);

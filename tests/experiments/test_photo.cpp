@@ -124,6 +124,16 @@ SyntheticPhoto draw_photo(bool colour, std::uint32_t seed) {
   return p;
 }
 
+// Options that give the photo's scale, threshold, base row and axis instead of estimating them.
+PhotoOptions known_geometry(const SyntheticPhoto& photo) {
+  PhotoOptions options;
+  options.metres_per_pixel = photo.metres_per_pixel();
+  options.threshold = 120;
+  options.base_row = photo.base_row;
+  options.axis_column = photo.apex_x;
+  return options;
+}
+
 }  // namespace
 
 TEST_SUITE("measurement") {
@@ -169,11 +179,7 @@ TEST_SUITE("measurement") {
 
   TEST_CASE("photo options: a given threshold, base row and axis, one side, a lighter pile") {
     const SyntheticPhoto photo = draw_photo(false, 8U);
-    PhotoOptions options;
-    options.metres_per_pixel = photo.metres_per_pixel();
-    options.threshold = 120;
-    options.base_row = photo.base_row;
-    options.axis_column = photo.apex_x;
+    PhotoOptions options = known_geometry(photo);
     options.smoothing_radius = 1;
     const PileMeasurement both = measure_photo(photo.image, options);
     CHECK(std::abs(both.repose_angle_left.value - photo.left_deg) < 0.5);
@@ -204,11 +210,7 @@ TEST_SUITE("measurement") {
 
   TEST_CASE("a pile that runs out of the photo: its toe radius is only a lower bound") {
     const SyntheticPhoto photo = draw_photo(false, 9U);
-    PhotoOptions options;
-    options.metres_per_pixel = photo.metres_per_pixel();
-    options.threshold = 120;
-    options.base_row = photo.base_row;
-    options.axis_column = photo.apex_x;
+    const PhotoOptions options = known_geometry(photo);
     const PileMeasurement whole = measure_photo(photo.image, options);
     CHECK_FALSE(whole.pile_toe_radius.lower_bound);
     CHECK_FALSE(whole.toe_runout.lower_bound);
