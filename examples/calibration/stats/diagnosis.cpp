@@ -931,8 +931,9 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
     g.shrinkage_low = percentile(shrink, 0.025);
     g.shrinkage_high = percentile(shrink, 0.975);
   }
-  for (const ModelSpec* model : {&d.baseline.model, &d.chosen.model}) {
-    if (model != &d.baseline.model && model->name() == d.baseline.model.name()) break;
+  std::vector<const ModelSpec*> checked{&d.baseline.model};
+  if (!d.chosen.model.is_baseline()) checked.push_back(&d.chosen.model);
+  for (const ModelSpec* model : checked) {
     const ModelEmulator& emulator = emulators.get(*model);
     for (const int column : d.measured_columns) d.emulator_quality.push_back(emulator.quality(column));
   }
