@@ -53,14 +53,13 @@ void check_window(const ProfileOptions& o) {
 
 // The fit window in metres; throws when the toe exclusion or the fractions leave none.
 std::pair<double, double> window_of(const ProfileOptions& o, double pile_height, double toe, const char* what) {
-  const double lo = std::max(o.window_low * pile_height, toe);
-  const double hi = o.window_high * pile_height;
-  if (!(hi > lo)) {
+  const auto window = fit_window_heights(o.window_low, o.window_high, pile_height, toe);
+  if (!window) {
     throw Error(fmt::format("{}: the pile is {:.4g} m high, so the fit window {:.0f} %..{:.0f} % of the height "
                             "above the toe exclusion of {:.4g} m is empty",
                             what, pile_height, 100.0 * o.window_low, 100.0 * o.window_high, toe));
   }
-  return {lo, hi};
+  return *window;
 }
 
 double mean_radius(std::span<const double> radii) {
@@ -692,6 +691,18 @@ std::vector<Observable> PileMeasurement::observables() const {
   return out;
 }
 
+std::optional<std::pair<double, double>> fit_window_heights(double window_low, double window_high, double pile_height,
+                                                            double toe_exclusion_height) {
+  const double lo = std::max(window_low * pile_height, toe_exclusion_height);
+  const double hi = window_high * pile_height;
+  if (!(hi > lo)) return std::nullopt;
+  return std::pair{lo, hi};
+}
+
+bool core_inside_cone(double core_radius_fraction, double core_top_fraction) {
+  return core_radius_fraction + core_top_fraction <= 1.0 + 1e-12;
+}
+
 PileMeasurement measure_simulated_pile(std::span<const Vec3> centres, std::span<const double> radii,
                                        const SimulatedPileOptions& options) {
   check_particles(centres, radii, "pile measurement");
@@ -704,9 +715,8 @@ PileMeasurement measure_simulated_pile(std::span<const Vec3> centres, std::span<
     throw Error(fmt::format("pile measurement: the core fractions must lie in (0, 1], not radius {} and top {}",
                             options.core_radius_fraction, options.core_top_fraction));
   }
-  // On a cone the flank stands at (1 - radius fraction) of the height above the core's rim: a
-  // higher top would count the air over the rim as pile.
-  if (options.core_radius_fraction + options.core_top_fraction > 1.0 + 1e-12) {
+  // A core reaching above the flank would count the air over its rim as pile.
+  if (!core_inside_cone(options.core_radius_fraction, options.core_top_fraction)) {
     throw Error(fmt::format("pile measurement: core_radius_fraction + core_top_fraction must be at most 1 (the core's rim "
                             "inside the cone), not {} + {}",
                             options.core_radius_fraction, options.core_top_fraction));

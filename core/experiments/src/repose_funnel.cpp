@@ -135,17 +135,16 @@ void derive_funnel(ResolvedParameters& p) {
   // or above fit_window_high of that leaves every fit window empty, which the run would find out
   // only at its end.
   const double tallest = f.outlet_height + sizes.max_radius();
-  if (!(p.number("fit_window_high") * tallest > p.number("toe_exclusion_height")))
+  if (!fit_window_heights(p.number("fit_window_low"), p.number("fit_window_high"), tallest, p.number("toe_exclusion_height")))
     throw ParameterError(fmt::format("{}: toe_exclusion_height ({} m) leaves no flank fit window: no pile below outlet_height ({} m) is taller than "
                                      "{:.4g} m, and fit_window_high ({}) of that is {:.4g} m; lower toe_exclusion_height or raise outlet_height",
                                      e, p.number("toe_exclusion_height"), f.outlet_height, tallest, p.number("fit_window_high"),
                                      p.number("fit_window_high") * tallest));
   // The bulk-density core, a cylinder of core_radius_fraction of the base radius up to
   // core_top_fraction of the height, lies inside the cone only while its rim's top does: on a
-  // cone the flank at that radius stands at (1 - core_radius_fraction) of the height. (A hair of
-  // tolerance for fractions written in decimals that add up to 1.)
+  // cone the flank at that radius stands at (1 - core_radius_fraction) of the height.
   const double core_r = p.number("core_radius_fraction"), core_h = p.number("core_top_fraction");
-  if (core_r + core_h > 1.0 + 1e-12)
+  if (!core_inside_cone(core_r, core_h))
     throw ParameterError(fmt::format("{}: core_radius_fraction ({}) + core_top_fraction ({}) exceed 1: the core cylinder's rim would reach above "
                                      "the pile's flank and count air as pile; keep their sum at most 1 (the defaults 0.5 and 0.5)",
                                      e, core_r, core_h));
@@ -259,7 +258,7 @@ ExperimentResult run_funnel(const ResolvedParameters& p, std::uint64_t seed, con
   double pile_top = 0.0;
   for (std::size_t k = 0; k < centres.size(); ++k) pile_top = std::max(pile_top, centres[k].z() + radii[k]);
   const double toe = p.number("toe_exclusion_height");
-  if (!(p.number("fit_window_high") * pile_top > std::max(p.number("fit_window_low") * pile_top, toe)))
+  if (!fit_window_heights(p.number("fit_window_low"), p.number("fit_window_high"), pile_top, toe))
     throw Error(fmt::format("repose-funnel: the pile of {} spheres could not be measured: it is {:.4g} m high, so its flank fit window "
                             "(fit_window_low ({}) to fit_window_high ({}) of the height, above the toe exclusion) is empty: lower "
                             "toe_exclusion_height ({} m) below {:.4g} m, or pour a taller pile (more particles)",

@@ -32,6 +32,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tilth/experiments/image.hpp"
@@ -240,6 +241,18 @@ struct SimulatedPileOptions {
   double core_top_fraction = 0.5;          // of the pile height; the core starts at the toe exclusion height
   // (The two add up to at most 1: on a cone the rim's top then stays under the flank.)
 };
+
+// The fit window in metres for a pile `pile_height` high: from window_low of the height (never
+// below the toe exclusion height) up to window_high of it; nullopt when that band is empty. The
+// one rule the measurement applies, for callers that check a configuration before measuring.
+[[nodiscard]] std::optional<std::pair<double, double>> fit_window_heights(double window_low, double window_high,
+                                                                          double pile_height,
+                                                                          double toe_exclusion_height);
+
+// Whether a bulk-density core of these fractions lies inside a cone: on a cone the flank at the
+// core's rim stands at (1 - radius fraction) of the height, so the top fraction may not exceed
+// it (with a hair of tolerance for decimal fractions that add up to 1).
+[[nodiscard]] bool core_inside_cone(double core_radius_fraction, double core_top_fraction);
 
 // The whole operator on a simulated pile: silhouette fit, sector fit and core packing.
 // Throws tilth::Error on the input errors of render_pile_silhouette and measure_profile.
