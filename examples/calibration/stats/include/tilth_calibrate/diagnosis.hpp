@@ -175,7 +175,7 @@ class ModelEmulator {
   // leaves out, from leave-one-out (GaussianProcessLeaveOneOut::excess_variance); part of
   // every predicted variance.
   [[nodiscard]] double approximation_variance(int observable) const {
-    return approximation_variance_.at(static_cast<std::size_t>(observable));
+    return leave_one_out_.at(static_cast<std::size_t>(observable)).excess_variance();
   }
 
  private:
@@ -186,7 +186,7 @@ class ModelEmulator {
   std::vector<ObservableId> observables_;
   Eigen::MatrixXd unit_points_;
   std::vector<GaussianProcess> processes_;
-  std::vector<double> approximation_variance_;  // [observable], output units squared
+  std::vector<GaussianProcessLeaveOneOut> leave_one_out_;  // [observable], of the fit's design runs
 };
 
 struct DiagnosisOptions {
