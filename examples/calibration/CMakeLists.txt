@@ -50,10 +50,20 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   campaigns/paper_small.yaml campaigns/paper_full.yaml campaigns/paper_measurements.yaml campaigns/diagnosis_dem_small.yaml)
 configure_file(campaign/embedded_campaigns.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_campaigns.hpp @ONLY)
 
+# The build the run store records beside each run (tilth's version, git commit, compiler, build
+# type), regenerated at every build since a commit needs no reconfigure.
+add_custom_target(tilth_calibrate_build_id
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/generated/build_id.hpp
+          "-DDESCRIPTION=tilth ${PROJECT_VERSION}, ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}, $<IF:$<CONFIG:>,no build type,$<CONFIG>>"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/campaign/build_id.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/build_id.hpp
+  VERBATIM)
+
 file(GLOB TILTH_CAMPAIGN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/campaign/*.cpp)
 target_sources(tilth-calibrate PRIVATE ${TILTH_CAMPAIGN_SOURCES})
 target_include_directories(tilth-calibrate PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/campaign ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(tilth-calibrate PRIVATE Tilth::experiments SQLite::SQLite3 yaml-cpp)
+add_dependencies(tilth-calibrate tilth_calibrate_build_id)
 if(MPI_CXX_FOUND)
   target_link_libraries(tilth-calibrate PRIVATE MPI::MPI_CXX)
   target_compile_definitions(tilth-calibrate PRIVATE TILTH_CALIBRATION_HAVE_MPI=1)

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -71,6 +72,20 @@ std::map<std::string, std::pair<std::string, int>> stored_runs(const fs::path& s
   sqlite3_finalize(s);
   sqlite3_close(db);
   return runs;
+}
+
+// The build recorded beside each run of the store.
+std::vector<std::string> stored_builds(const fs::path& store) {
+  std::vector<std::string> builds;
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(store.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_stmt* s = nullptr;
+    if (sqlite3_prepare_v2(db, "SELECT build FROM runs", -1, &s, nullptr) == SQLITE_OK)
+      while (sqlite3_step(s) == SQLITE_ROW) builds.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(s, 0)));
+    sqlite3_finalize(s);
+  }
+  sqlite3_close(db);
+  return builds;
 }
 
 int count_status(const std::map<std::string, std::pair<std::string, int>>& runs, const std::string& status) {
@@ -160,6 +175,10 @@ TEST_SUITE("campaign") {
     CHECK(runs.size() == 34);
     CHECK(count_status(runs, "done") == 34);
     for (const auto& [key, r] : runs) CHECK_MESSAGE(r.second == 1, key);
+    // Each run names the build that made it: tilth's version, compiler, build type, commit.
+    const auto builds = stored_builds(dir / "runs.sqlite");
+    CHECK(builds.size() == 34);
+    for (const auto& build : builds) CHECK_MESSAGE(build.rfind("tilth ", 0) == 0, build);
     // Centre replicates with their own seeds: the pure-error line has a non-zero sum of squares.
     const std::regex pure_error(R"(\| Pure error \| ([0-9.e+-]+) \|)");
     std::smatch m;
@@ -183,6 +202,40 @@ TEST_SUITE("campaign") {
     CHECK(r.status == 1);
     CHECK_MESSAGE(r.err.find("holds the runs of campaign 'tiny', not 'tiny-other'") != std::string::npos, r.err);
     CHECK_FALSE(fs::exists(other / "report.md"));
+  }
+
+  TEST_CASE("a steepest-ascent path ends at its first failed step") {
+    // A failure recorded in the store stands for a step the experiment cannot measure (the same
+    // seed fails the same way again): the path is cut there, and not rerun on every resume.
+    const auto fail_step = [](const fs::path& store, int step) {
+      sqlite3* db = nullptr;
+      REQUIRE(sqlite3_open_v2(store.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr) == SQLITE_OK);
+      const std::string sql = fmt::format(
+          "UPDATE runs SET status = 'failed', observables = '', message = 'repose-funnel: only 3 spheres reached the plate' "
+          "WHERE label = 'steepest step {}'",
+          step);
+      CHECK(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr) == SQLITE_OK);
+      CHECK(sqlite3_changes(db) == 1);
+      sqlite3_close(db);
+    };
+    const fs::path cut = with_reference_store("steepest-cut");
+    fail_step(cut / "runs.sqlite", 3);
+    const Result r = calibrate({"run", tiny_campaign.string(), "--out", cut.string(), "--resume", "--quiet"}, work / "steepest-cut.log");
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    const std::string md = read_text_file(cut / "report.md");
+    CHECK_MESSAGE(md.find("The path ends at step 2 of 3: step 3 could not be measured") != std::string::npos, md);
+    CHECK(md.find("only 3 spheres reached the plate") != std::string::npos);
+    const std::string steepest = read_text_file(cut / "tables" / "steepest.csv");
+    CHECK(std::count(steepest.begin(), steepest.end(), '\n') == 3);  // header and two steps
+    CHECK(stored_runs(cut / "runs.sqlite").size() >= 34);
+    for (const auto& [key, run] : stored_runs(cut / "runs.sqlite")) CHECK_MESSAGE(run.second == 1, key);  // the failed step not rerun
+
+    const fs::path short_path = with_reference_store("steepest-too-short");
+    fail_step(short_path / "runs.sqlite", 2);
+    const Result too_short =
+        calibrate({"run", tiny_campaign.string(), "--out", short_path.string(), "--resume", "--quiet"}, work / "steepest-too-short.log");
+    CHECK(too_short.status == 1);
+    CHECK_MESSAGE(too_short.err.find("steepest ascent: step 2 failed, which leaves 1 step(s) before it") != std::string::npos, too_short.err);
   }
 
   TEST_CASE("bad inputs stop before any simulation, naming the file and key") {

@@ -256,7 +256,27 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
     path_actual.push_back(a);
     requests.push_back(request_at(c, target.experiment, values, fmt::format("steepest step {}", p + 1), seed_of(c, 2, p)));
   }
-  const auto path_records = runner.run("steepest ascent", requests);
+  // The path ends at its first failed step: a run that cannot be measured there (a funnel that
+  // no longer pours, a pile that runs off the plate) has left the region the experiment can
+  // measure, and the same seed fails the same way on every resume, so it is recorded as failed
+  // and not rerun. The Box-Behnken design needs a best step with a neighbour: two steps at least.
+  std::vector<std::string> path_failures;
+  const auto path_runs = runner.run_allowing_failures("steepest ascent", requests, path_failures);
+  std::vector<ex::ObservableRecord> path_records;
+  for (const auto& r : path_runs) {
+    if (!r) break;
+    path_records.push_back(*r);
+  }
+  const std::size_t path_end = path_records.size();
+  if (path_end < path_runs.size() && path_end < 2) {
+    std::string failed;
+    for (const auto& f : path_failures) failed += "\n  " + f;
+    throw CampaignError(fmt::format("steepest ascent: step {} failed, which leaves {} step(s) before it; the response surface needs two "
+                                    "(recorded in {}; a smaller steepest.step keeps the path where the experiment can measure):{}",
+                                    path_end + 1, path_end, runner.store_file().string(), failed));
+  }
+  path_actual.resize(path_end);
+  requests.resize(path_end);
   std::vector<double> path_y;
   for (std::size_t p = 0; p < path_records.size(); ++p) path_y.push_back(response_of(path_records[p], target.observable, requests[p].label));
   std::size_t best = 0;
@@ -284,6 +304,12 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
     report.table(header, rows);
     write_csv(out / "tables" / "steepest.csv", header, rows);
     note_unfinished(report, path_records, requests);
+    if (path_end < path_runs.size()) {
+      std::string why;
+      for (const auto& f : path_failures) why += fmt::format("{}{}", why.empty() ? "" : "; ", f);
+      report.paragraph(fmt::format("The path ends at step {} of {}: step {} could not be measured ({}). The later steps were not used.",
+                                   path_end, path_runs.size(), path_end + 1, why));
+    }
   }
   if (finish("steepest")) return out / "report.md";
 

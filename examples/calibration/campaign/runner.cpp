@@ -295,7 +295,7 @@ std::vector<std::optional<ex::ObservableRecord>> Runner::run_collecting(const st
       continue;
     }
     store_.enqueue({r.run_key, r.stage, r.label, r.experiment, encode_parameters(r.parameters), r.scene_hash, r.seed,
-                    RunStatus::queued, {}, {}, 0, 0.0});
+                    RunStatus::queued, {}, {}, 0, 0.0, {}});
     // The same scene and seed asked for twice in one stage is one simulation.
     if (first_of_key.emplace(r.run_key, i).second) {
       pending.push_back(r);

@@ -107,6 +107,7 @@ class Runner {
   std::vector<std::optional<tilth::experiments::ObservableRecord>> run_allowing_failures(const std::string& stage,
                                                                                         std::vector<RunRequest> requests,
                                                                                         std::vector<std::string>& failures);
+  [[nodiscard]] const std::filesystem::path& store_file() const { return store_.file(); }
   [[nodiscard]] std::size_t simulated() const { return simulated_; }
   [[nodiscard]] std::size_t reused() const { return reused_; }
 

@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <utility>
 
 namespace tilth::calibration::campaign {
 namespace {
@@ -69,7 +70,7 @@ RunStatus parse_status(const std::string& s) {
 }
 
 constexpr const char* columns =
-    "run_key, stage, label, experiment, parameters, scene_hash, seed, status, observables, message, attempts, wall_seconds";
+    "run_key, stage, label, experiment, parameters, scene_hash, seed, status, observables, message, attempts, wall_seconds, build";
 
 StoredRun read_row(const Statement& s) {
   StoredRun r;
@@ -85,6 +86,7 @@ StoredRun read_row(const Statement& s) {
   r.message = s.text(9);
   r.attempts = static_cast<int>(s.integer(10));
   r.wall_seconds = s.number(11);
+  r.build = s.text(12);
   return r;
 }
 
@@ -100,7 +102,7 @@ const char* status_name(RunStatus status) {
   return "failed";
 }
 
-RunStore::RunStore(const std::filesystem::path& file) : file_(file) {
+RunStore::RunStore(const std::filesystem::path& file, std::string build) : file_(file), build_(std::move(build)) {
   // One process at a time: a second campaign or diagnosis on the same store would requeue the
   // first one's runs in flight and write the same scratch files. The lock goes with the process
   // (a killed campaign leaves none behind).
@@ -123,6 +125,18 @@ RunStore::RunStore(const std::filesystem::path& file) : file_(file) {
     throw StoreError(fmt::format("{}: cannot open the run store: {}", file.string(), why));
   }
   sqlite3_busy_timeout(db_, 10000);
+  // The destructor does not run for a constructor that throws: the handle and the lock are let
+  // go here (a store that is not a database, or a read-only one, fails below).
+  try {
+    create_schema();
+  } catch (...) {
+    sqlite3_close(db_);
+    close(lock_fd_);
+    throw;
+  }
+}
+
+void RunStore::create_schema() {
   // WAL: a commit is one append to the log, durable at the commit (synchronous=FULL), and
   // readers (a user looking at the store mid-campaign) never block the writer.
   execute("PRAGMA journal_mode=WAL");
@@ -136,6 +150,13 @@ RunStore::RunStore(const std::filesystem::path& file) : file_(file) {
       " attempts INTEGER NOT NULL DEFAULT 0, wall_seconds REAL NOT NULL DEFAULT 0,"
       " queued_at REAL, started_at REAL, finished_at REAL)");
   execute("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)");
+  // Stores made before runs recorded their build gain the column, empty for their runs.
+  bool has_build = false;
+  {
+    Statement info(db_, "PRAGMA table_info(runs)", file_);
+    while (info.step()) has_build = has_build || info.text(1) == "build";
+  }
+  if (!has_build) execute("ALTER TABLE runs ADD COLUMN build TEXT NOT NULL DEFAULT ''");
 }
 
 void RunStore::claim_campaign(const std::string& name) {
@@ -199,10 +220,10 @@ void RunStore::mark_running(const std::string& run_key) {
 
 void RunStore::mark_done(const std::string& run_key, const std::string& observables, double wall_seconds) {
   Statement s(db_,
-              "UPDATE runs SET status = 'done', observables = ?, message = '', wall_seconds = ?, finished_at = ?"
+              "UPDATE runs SET status = 'done', observables = ?, message = '', wall_seconds = ?, finished_at = ?, build = ?"
               " WHERE run_key = ?",
               file_);
-  s.bind(1, observables).bind(2, wall_seconds).bind(3, now_seconds()).bind(4, run_key);
+  s.bind(1, observables).bind(2, wall_seconds).bind(3, now_seconds()).bind(4, build_).bind(5, run_key);
   s.step();
   checkpoint();
 }
@@ -210,9 +231,9 @@ void RunStore::mark_done(const std::string& run_key, const std::string& observab
 void RunStore::mark_failed(const std::string& run_key, const std::string& message, double wall_seconds) {
   // Never over a finished run: its observables stay.
   Statement s(db_,
-              "UPDATE runs SET status = 'failed', message = ?, wall_seconds = ?, finished_at = ? WHERE run_key = ? AND status != 'done'",
+              "UPDATE runs SET status = 'failed', message = ?, wall_seconds = ?, finished_at = ?, build = ? WHERE run_key = ? AND status != 'done'",
               file_);
-  s.bind(1, message).bind(2, wall_seconds).bind(3, now_seconds()).bind(4, run_key);
+  s.bind(1, message).bind(2, wall_seconds).bind(3, now_seconds()).bind(4, build_).bind(5, run_key);
   s.step();
   checkpoint();
 }

@@ -38,11 +38,19 @@ struct StoredRun {
   std::string message;      // why it failed
   int attempts = 0;         // times it was started
   double wall_seconds = 0.0;
+  // The program that finished it (done or failed): tilth's version, git commit, compiler and
+  // build type; empty for runs stored before stores recorded it.
+  std::string build;
 };
+
+// This program's build as its stores record it: "tilth VERSION, COMPILER VERSION, BUILD_TYPE, git
+// DESCRIBE" (build_id.cmake writes it at every build).
+[[nodiscard]] const char* program_build();
 
 class RunStore {
  public:
-  explicit RunStore(const std::filesystem::path& file);
+  // `build` is written beside every run this store records as done or failed (StoredRun::build).
+  explicit RunStore(const std::filesystem::path& file, std::string build = {});
   ~RunStore();
   RunStore(const RunStore&) = delete;
   RunStore& operator=(const RunStore&) = delete;
@@ -65,9 +73,11 @@ class RunStore {
   [[nodiscard]] const std::filesystem::path& file() const { return file_; }
 
  private:
+  void create_schema();
   void execute(const std::string& sql) const;
   void checkpoint() const;
   std::filesystem::path file_;
+  std::string build_;
   sqlite3* db_ = nullptr;
   int lock_fd_ = -1;  // flock held for the store's lifetime
 };

@@ -71,7 +71,7 @@ SimulatorSession open_simulator(const std::string& kind, const std::optional<std
   fs::create_directories(store_directory);
   s.suite_file = suite_file ? fs::path(*suite_file) : campaign::write_embedded_suite(store_directory / "suite");
   s.suite = campaign::load_diagnosis_suite(s.suite_file);
-  s.store = std::make_unique<campaign::RunStore>(store_directory / "runs.sqlite");
+  s.store = std::make_unique<campaign::RunStore>(store_directory / "runs.sqlite", campaign::program_build());
   const int interrupted = s.store->requeue_interrupted();
   s.display = std::make_unique<campaign::ProgressDisplay>(quiet);
   if (interrupted > 0) s.display->message(fmt::format("{} run(s) were in flight when the last command stopped; they are redone", interrupted));

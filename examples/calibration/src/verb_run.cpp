@@ -92,7 +92,7 @@ int run(Arguments raw) {
                                          : std::filesystem::path(args.positional()[0]);
   const campaign::Campaign c = campaign::load_campaign(file);  // every check before any simulation
 
-  campaign::RunStore store(store_file);
+  campaign::RunStore store(store_file, campaign::program_build());
   store.claim_campaign(c.name);
   const int interrupted = store.requeue_interrupted();
   campaign::ProgressDisplay display(args.flag("quiet"));
