@@ -150,6 +150,13 @@ TEST_SUITE("experiments") {
     CHECK(sieve.number("base_roughness_radius") == doctest::Approx((8.0 * 1e-3 + 2e-3) / 9.0));
     const auto given = resolve("slope-friction", ex::ParameterSet().set("base_roughness", 0.3).set("base_roughness_radius", 1e-3));
     CHECK(given.number("base_roughness_radius") == 1e-3);
+    // The funnel's toe exclusion starts where the pile stands: on the glued layer of a rough
+    // base, one glued diameter above the plate.
+    CHECK(resolve("repose-funnel", {}).number("toe_exclusion_height") == doctest::Approx(4.0 * 1.5e-3));
+    const auto rough = resolve("repose-funnel", ex::ParameterSet().set("base_roughness", 0.3).set("base_roughness_radius", 1e-3));
+    CHECK(rough.number("toe_exclusion_height") == doctest::Approx(2.0 * 1e-3 + 4.0 * 1.5e-3));
+    const auto set_by_hand = resolve("repose-funnel", ex::ParameterSet().set("base_roughness", 0.3).set("toe_exclusion_height", 0.002));
+    CHECK(set_by_hand.number("toe_exclusion_height") == 0.002);
   }
 
   TEST_CASE("scene options: bad values and options without their option are refused, naming the key") {

@@ -11,7 +11,8 @@
 // plate, because every glued sphere costs run time; spheres that roll beyond it meet the smooth
 // plate, as they would a real plate's unprepared rim. The pile is measured from the plate
 // (z = 0), without the glued spheres; its silhouette counts as standing on the base where it
-// reaches down into the glued layer's height (ProfileOptions::base_contact_rows widened by it).
+// reaches down into the glued layer's height (ProfileOptions::base_contact_rows widened by it),
+// and the default toe exclusion starts at the layer's top.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -103,7 +104,15 @@ void derive_funnel(ResolvedParameters& p) {
   if (!p.has_value("particles")) p.derive("particles", std::round(paper_particles * p.number("scale")), "scale");
   derive_base_roughness(p);
   const SizeDistribution sizes = particle_sizes(p);
-  if (!p.has_value("toe_exclusion_height")) p.derive("toe_exclusion_height", 4.0 * mean_sphere_radius(sizes), "the mean sphere diameter");
+  // Two mean diameters above what the pile stands on: the plate, or a rough base's glued layer
+  // (one glued diameter high), so that a rough and a smooth base leave out the same toe.
+  if (!p.has_value("toe_exclusion_height")) {
+    if (p.number("base_roughness") > 0.0)
+      p.derive("toe_exclusion_height", 2.0 * p.number("base_roughness_radius") + 4.0 * mean_sphere_radius(sizes),
+               "the glued layer's height and the mean sphere diameter");
+    else
+      p.derive("toe_exclusion_height", 4.0 * mean_sphere_radius(sizes), "the mean sphere diameter");
+  }
   if (!(p.number("fit_window_low") < p.number("fit_window_high")))
     throw ParameterError(fmt::format("{}: fit_window_low ({}) must be below fit_window_high ({})", e, p.number("fit_window_low"),
                                      p.number("fit_window_high")));
