@@ -178,7 +178,10 @@ TEST_SUITE("campaign") {
     // Each run names the build that made it: tilth's version, compiler, build type, commit.
     const auto builds = stored_builds(dir / "runs.sqlite");
     CHECK(builds.size() == 34);
-    for (const auto& build : builds) CHECK_MESSAGE(build.rfind("tilth ", 0) == 0, build);
+    for (const auto& build : builds) {
+      CHECK_MESSAGE(build.rfind("tilth ", 0) == 0, build);
+      CHECK_MESSAGE((build.find(", git ") != std::string::npos || build.find(", no git checkout") != std::string::npos), build);
+    }
     // Centre replicates with their own seeds: the pure-error line has a non-zero sum of squares.
     const std::regex pure_error(R"(\| Pure error \| ([0-9.e+-]+) \|)");
     std::smatch m;
@@ -225,10 +228,33 @@ TEST_SUITE("campaign") {
     const std::string md = read_text_file(cut / "report.md");
     CHECK_MESSAGE(md.find("The path ends at step 2 of 3: step 3 could not be measured") != std::string::npos, md);
     CHECK(md.find("only 3 spheres reached the plate") != std::string::npos);
-    const std::string steepest = read_text_file(cut / "tables" / "steepest.csv");
-    CHECK(std::count(steepest.begin(), steepest.end(), '\n') == 3);  // header and two steps
-    CHECK(stored_runs(cut / "runs.sqlite").size() >= 34);
-    for (const auto& [key, run] : stored_runs(cut / "runs.sqlite")) CHECK_MESSAGE(run.second == 1, key);  // the failed step not rerun
+    const auto steepest = tilth::calibration::read_csv(cut / "tables" / "steepest.csv");
+    REQUIRE(steepest.rows.size() == 2);
+    // The response surface's box stays short of the step that failed: past the last step left it
+    // reaches half a step, not a whole one (which would be the failed point itself).
+    const auto box = tilth::calibration::read_csv(cut / "tables" / "box_behnken.csv");
+    for (const char* factor : {"C", "G", "E"}) {
+      CAPTURE(factor);
+      const double step1 = steepest.number(0, steepest.column(factor)), step2 = steepest.number(1, steepest.column(factor));
+      const double near_end = std::min(step1, step2 + 0.5 * (step2 - step1)), far_end = std::max(step1, step2 + 0.5 * (step2 - step1));
+      for (const double value : box.numeric_column(factor)) {
+        CHECK(value >= near_end - 1e-12);
+        CHECK(value <= far_end + 1e-12);
+      }
+    }
+    int failed = 0;
+    for (const auto& [key, run] : stored_runs(cut / "runs.sqlite")) {
+      failed += run.first == "failed";
+      CHECK_MESSAGE(run.second == 1, key);  // the failed step not rerun, nothing run twice
+    }
+    CHECK(failed == 1);
+    // --retry-failed simulates it again (here: it succeeds, as it did for the reference).
+    const Result retried =
+        calibrate({"run", tiny_campaign.string(), "--out", cut.string(), "--resume", "--retry-failed"}, work / "steepest-retry.log");
+    REQUIRE_MESSAGE(retried.status == 0, retried.err);
+    CHECK_MESSAGE(retried.err.find("1 run(s) stored as failed are simulated again") != std::string::npos, retried.err);
+    CHECK(count_status(stored_runs(cut / "runs.sqlite"), "failed") == 0);
+    CHECK(read_text_file(cut / "tables" / "steepest.csv") == read_text_file(reference() / "tables" / "steepest.csv"));
 
     const fs::path short_path = with_reference_store("steepest-too-short");
     fail_step(short_path / "runs.sqlite", 2);

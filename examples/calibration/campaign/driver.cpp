@@ -268,19 +268,25 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
     path_records.push_back(*r);
   }
   const std::size_t path_end = path_records.size();
-  if (path_end < path_runs.size() && path_end < 2) {
-    std::string failed;
-    for (const auto& f : path_failures) failed += "\n  " + f;
+  const bool path_cut = path_end < path_runs.size();
+  // The failures come in the order of the steps: the first is the step that ends the path.
+  const std::string path_break = path_cut ? path_failures.front() : std::string();
+  if (path_cut && path_end < 2)
     throw CampaignError(fmt::format("steepest ascent: step {} failed, which leaves {} step(s) before it; the response surface needs two "
-                                    "(recorded in {}; a smaller steepest.step keeps the path where the experiment can measure):{}",
-                                    path_end + 1, path_end, runner.store_file().string(), failed));
-  }
+                                    "(recorded in {}; {}):\n  {}",
+                                    path_end + 1, path_end, runner.store_file().string(),
+                                    path_end == 0 ? "the path's first point cannot be measured: see why below"
+                                                  : "a smaller steepest.step keeps the path where the experiment can measure",
+                                    path_break));
+  if (path_cut && c.bbd_centre_step > static_cast<int>(path_end))
+    throw CampaignError(fmt::format("box_behnken.centre_step: {} asks for steepest step {}, but the path ends at step {} (step {} failed):\n  {}",
+                                    c.file.string(), c.bbd_centre_step, path_end, path_end + 1, path_break));
   path_actual.resize(path_end);
   requests.resize(path_end);
   std::vector<double> path_y;
   for (std::size_t p = 0; p < path_records.size(); ++p) path_y.push_back(response_of(path_records[p], target.observable, requests[p].label));
   std::size_t best = 0;
-  if (c.bbd_centre_step > 0) best = static_cast<std::size_t>(std::min<int>(c.bbd_centre_step, static_cast<int>(path_y.size()))) - 1;
+  if (c.bbd_centre_step > 0) best = static_cast<std::size_t>(c.bbd_centre_step) - 1;
   else
     for (std::size_t p = 1; p < path_y.size(); ++p)
       if (std::abs(path_y[p] - target.value) < std::abs(path_y[best] - target.value)) best = p;
@@ -304,12 +310,9 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
     report.table(header, rows);
     write_csv(out / "tables" / "steepest.csv", header, rows);
     note_unfinished(report, path_records, requests);
-    if (path_end < path_runs.size()) {
-      std::string why;
-      for (const auto& f : path_failures) why += fmt::format("{}{}", why.empty() ? "" : "; ", f);
+    if (path_cut)
       report.paragraph(fmt::format("The path ends at step {} of {}: step {} could not be measured ({}). The later steps were not used.",
-                                   path_end, path_runs.size(), path_end + 1, why));
-    }
+                                   path_end, path_runs.size(), path_end + 1, path_break));
   }
   if (finish("steepest")) return out / "report.md";
 
@@ -320,7 +323,9 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
     const std::size_t n = path_actual.size();
     const double at = path_actual[best][j];
     double lo = best > 0 ? path_actual[best - 1][j] : 2 * at - path_actual[std::min(best + 1, n - 1)][j];
-    double hi = best + 1 < n ? path_actual[best + 1][j] : 2 * at - path_actual[best - 1][j];
+    // Past the last step: as far again as the step before, unless the path was cut there (the
+    // next step failed): then half as far, short of the point that could not be measured.
+    double hi = best + 1 < n ? path_actual[best + 1][j] : at + (path_cut ? 0.5 : 1.0) * (at - path_actual[best - 1][j]);
     if (lo > hi) std::swap(lo, hi);
     lo = clip(f, lo);
     hi = clip(f, hi);

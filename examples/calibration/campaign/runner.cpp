@@ -251,14 +251,22 @@ void ProgressDisplay::refresh(bool force) {
 
 // --- the runner ---
 
+namespace {
+
+std::string listed(const std::vector<std::string>& lines) {
+  std::string all;
+  for (const auto& line : lines) all += "\n  " + line;
+  return all;
+}
+
+}  // namespace
+
 std::vector<ex::ObservableRecord> Runner::run(const std::string& stage, std::vector<RunRequest> requests) {
-  std::vector<std::string> failures;
-  auto records = run_collecting(stage, std::move(requests), failures, false);
-  if (!failures.empty()) {
-    std::string all;
-    for (const auto& f : failures) all += "\n  " + f;
-    throw CampaignError(fmt::format("{}: {} run(s) failed (recorded in {}):{}", stage, failures.size(), store_.file().string(), all));
-  }
+  std::vector<std::string> failures, interrupted;
+  auto records = run_collecting(stage, std::move(requests), failures, interrupted, false);
+  failures.insert(failures.end(), interrupted.begin(), interrupted.end());
+  if (!failures.empty())
+    throw CampaignError(fmt::format("{}: {} run(s) failed (recorded in {}):{}", stage, failures.size(), store_.file().string(), listed(failures)));
   std::vector<ex::ObservableRecord> out;
   for (auto& r : records) out.push_back(std::move(*r));
   return out;
@@ -266,13 +274,28 @@ std::vector<ex::ObservableRecord> Runner::run(const std::string& stage, std::vec
 
 std::vector<std::optional<ex::ObservableRecord>> Runner::run_allowing_failures(const std::string& stage, std::vector<RunRequest> requests,
                                                                               std::vector<std::string>& failures) {
-  return run_collecting(stage, std::move(requests), failures, true);
+  // A run stopped from outside is no answer about its point: going on without it would give a
+  // result that the next run of the command, which redoes it, does not reproduce.
+  std::vector<std::string> interrupted;
+  auto records = run_collecting(stage, std::move(requests), failures, interrupted, true);
+  if (!interrupted.empty())
+    throw CampaignError(fmt::format("{}: {} run(s) were stopped from outside (recorded in {}):{}", stage, interrupted.size(),
+                                    store_.file().string(), listed(interrupted)));
+  return records;
 }
 
 std::vector<std::optional<ex::ObservableRecord>> Runner::run_collecting(const std::string& stage, std::vector<RunRequest> requests,
-                                                                       std::vector<std::string>& failures, bool keep_failures) {
+                                                                       std::vector<std::string>& failures, std::vector<std::string>& interrupted,
+                                                                       bool keep_failures) {
   std::vector<std::optional<ex::ObservableRecord>> records(requests.size());
   std::vector<bool> failed(requests.size(), false);
+  // Failures in the order of the requests, each worded from its stored message, so a failure
+  // read back from the store reads as it did when it happened, whatever order runs finished in.
+  std::map<std::size_t, std::string> failure_of;
+  const auto failure = [&](std::size_t i, const std::string& message) {
+    const RunRequest& r = requests[i];
+    failure_of[i] = fmt::format("{} ({}, seed {}): {}", r.label, r.experiment, r.seed, message);
+  };
   std::vector<RunRequest> pending;
   std::vector<std::size_t> pending_index;
   std::map<std::string, std::size_t> first_of_key;
@@ -290,7 +313,7 @@ std::vector<std::optional<ex::ObservableRecord>> Runner::run_collecting(const st
     if (keep_failures && stored && stored->status == RunStatus::failed) {
       // A simulation that failed (no observables) fails the same way again: not rerun.
       failed[i] = true;
-      failures.push_back(fmt::format("{} ({}, seed {}): failed before: {}", r.label, r.experiment, r.seed, stored->message));
+      failure(i, stored->message);
       ++reused_;
       continue;
     }
@@ -320,19 +343,19 @@ std::vector<std::optional<ex::ObservableRecord>> Runner::run_collecting(const st
       display_.finished(pending[job].label, true, wall);
     } catch (const std::exception& e) {
       store_.mark_failed(pending[job].run_key, e.what(), wall);
-      failures.push_back(fmt::format("{} ({}): {}", pending[job].label, pending[job].run_key, e.what()));
+      failure(pending_index[job], e.what());
       display_.finished(pending[job].label, false, wall);
     }
   };
   events.failed = [&](std::size_t job, const std::string& message, double wall) {
     store_.mark_failed(pending[job].run_key, message, wall);
-    failures.push_back(fmt::format("{} ({}, seed {}): {}", pending[job].label, pending[job].experiment, pending[job].seed, message));
+    failure(pending_index[job], message);
     display_.finished(pending[job].label, false, wall);
   };
   events.interrupted = [&](std::size_t job, const std::string& message) {
     store_.mark_interrupted(pending[job].run_key);
-    failures.push_back(fmt::format("{} ({}, seed {}): interrupted, {}; not recorded as failed, the next run of this command redoes it",
-                                   pending[job].label, pending[job].experiment, pending[job].seed, message));
+    interrupted.push_back(fmt::format("{} ({}, seed {}): interrupted, {}; not recorded as failed, the next run of this command redoes it",
+                                      pending[job].label, pending[job].experiment, pending[job].seed, message));
     display_.finished(pending[job].label, false, 0.0);
   };
   if (!pending.empty()) executor_.execute(pending, events);
@@ -340,6 +363,7 @@ std::vector<std::optional<ex::ObservableRecord>> Runner::run_collecting(const st
     if (!texts[j].empty()) records[pending_index[j]] = ex::parse_observable_file(texts[j], pending[j].label).records.at(0);
   for (std::size_t i = 0; i < requests.size(); ++i)
     if (!records[i] && !failed[i]) records[i] = records[first_of_key.at(requests[i].run_key)];
+  for (auto& [i, line] : failure_of) failures.push_back(std::move(line));
   return records;
 }
 

@@ -103,7 +103,8 @@ class Runner {
   // Throws CampaignError when a run fails (naming the run and why).
   std::vector<tilth::experiments::ObservableRecord> run(const std::string& stage, std::vector<RunRequest> requests);
   // The same, but a failed run (now or recorded as failed in the store, then not rerun) leaves
-  // an empty record and a line in `failures` instead of throwing.
+  // an empty record and a line in `failures` (in the order of the requests) instead of
+  // throwing; a run stopped from outside (a signal) still throws, as it is redone next time.
   std::vector<std::optional<tilth::experiments::ObservableRecord>> run_allowing_failures(const std::string& stage,
                                                                                         std::vector<RunRequest> requests,
                                                                                         std::vector<std::string>& failures);
@@ -113,7 +114,8 @@ class Runner {
 
  private:
   std::vector<std::optional<tilth::experiments::ObservableRecord>> run_collecting(const std::string& stage, std::vector<RunRequest> requests,
-                                                                                 std::vector<std::string>& failures, bool keep_failures);
+                                                                                 std::vector<std::string>& failures,
+                                                                                 std::vector<std::string>& interrupted, bool keep_failures);
   RunStore& store_;
   Executor& executor_;
   ProgressDisplay& display_;

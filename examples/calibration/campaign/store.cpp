@@ -250,6 +250,12 @@ int RunStore::requeue_interrupted() {
   return sqlite3_changes(db_);
 }
 
+int RunStore::requeue_failed() {
+  Statement s(db_, "UPDATE runs SET status = 'queued', message = '' WHERE status = 'failed'", file_);
+  s.step();
+  return sqlite3_changes(db_);
+}
+
 std::vector<StoredRun> RunStore::all() const {
   Statement s(db_, fmt::format("SELECT {} FROM runs ORDER BY rowid", columns), file_);
   std::vector<StoredRun> runs;

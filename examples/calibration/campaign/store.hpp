@@ -69,6 +69,9 @@ class RunStore {
   void mark_interrupted(const std::string& run_key);
   // Runs left "running" by a campaign that died: back to queued. Returns how many.
   int requeue_interrupted();
+  // Runs stored as failed: back to queued, to be simulated again (`run --retry-failed`, for a
+  // failure that was not the run's own, e.g. a full disk). Returns how many.
+  int requeue_failed();
   [[nodiscard]] std::vector<StoredRun> all() const;
   [[nodiscard]] const std::filesystem::path& file() const { return file_; }
 

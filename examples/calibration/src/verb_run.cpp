@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// tilth-calibrate run [CAMPAIGN.yaml] --out DIR [--jobs N] [--threads T] [--resume] [--stop-after STAGE] [--full] [--quiet]
+// tilth-calibrate run [CAMPAIGN.yaml] --out DIR [--jobs N] [--threads T] [--resume] [--retry-failed] [--stop-after STAGE] [--full]
+//                     [--quiet]
 // tilth-calibrate run-one --experiment NAME --seed S [--set key=value]... [--threads T] --out FILE
 //
 // `run` drives a whole campaign (campaign/driver.hpp); without a campaign file it runs the
@@ -63,6 +64,7 @@ int run(Arguments raw) {
                              {"jobs", true, "simulations at once on this machine (default: the number of cores / --threads)"},
                              {"threads", true, "DEM threads of each simulation, here or on each MPI rank (default 1; results do not depend on it)"},
                              {"resume", false, "continue a campaign in DIR (runs in flight when it stopped are redone)"},
+                             {"retry-failed", false, "simulate again the runs stored as failed (a failed steepest-ascent step is otherwise final)"},
                              {"stop-after", true, "screening, steepest, box-behnken or optimum"},
                              {"full", false, "without a campaign file: the paper's campaign at paper scale (paper_full.yaml)"},
                              {"quiet", false, "no progress display"}});
@@ -95,8 +97,10 @@ int run(Arguments raw) {
   campaign::RunStore store(store_file, campaign::program_build());
   store.claim_campaign(c.name);
   const int interrupted = store.requeue_interrupted();
+  const int retried = args.flag("retry-failed") ? store.requeue_failed() : 0;
   campaign::ProgressDisplay display(args.flag("quiet"));
   if (interrupted > 0) display.message(fmt::format("{} run(s) were in flight when the campaign stopped; they are redone", interrupted));
+  if (retried > 0) display.message(fmt::format("{} run(s) stored as failed are simulated again (--retry-failed)", retried));
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int jobs = args.integer("jobs", std::max(1, cores / threads), 1, 4096);
   std::unique_ptr<campaign::Executor> executor = mpi.ranks() > 1 ? mpi.executor()

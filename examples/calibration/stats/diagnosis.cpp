@@ -124,6 +124,7 @@ void ModelEmulator::fit(const Eigen::MatrixXd& unit_points, const RunOutputs& ou
   unit_points_ = unit_points;
   processes_.assign(observables_.size(), GaussianProcess());
   leave_one_out_.assign(observables_.size(), GaussianProcessLeaveOneOut());
+  approximation_variance_.assign(observables_.size(), 0.0);
   for (std::size_t k = 0; k < observables_.size(); ++k) {
     fit_observable(k, outputs, seed + 7919 * k);
     // The latent variance of a Gaussian process holds only what its kernel can explain; a
@@ -131,6 +132,7 @@ void ModelEmulator::fit(const Eigen::MatrixXd& unit_points, const RunOutputs& ou
     // shrink with the runs' seed noise, and where that noise is small it would pass for an
     // effect. Leave-one-out measures it on the training runs.
     leave_one_out_[k] = processes_[k].leave_one_out();
+    approximation_variance_[k] = leave_one_out_[k].excess_variance();
   }
 }
 
@@ -197,7 +199,7 @@ void ModelEmulator::predict_columns(const Eigen::VectorXd& unit_point, const std
     const auto k = static_cast<std::size_t>(columns[static_cast<std::size_t>(c)]);
     const auto p = processes_[k].predict(unit_point);
     mean(c) = p.mean;
-    variance(c) = std::max(0.0, p.variance) + approximation_variance(static_cast<int>(k));
+    variance(c) = std::max(0.0, p.variance) + approximation_variance_[k];
     noise(c) = std::max(0.0, p.noise_variance);
   }
 }
@@ -214,7 +216,7 @@ EmulatorQuality ModelEmulator::quality(int observable) const {
   q.runs = static_cast<int>(values.size());
   q.spread_sd = n > 1 ? std::sqrt((values.array() - values.mean()).square().sum() / (n - 1.0)) : 0.0;
   q.seed_noise_sd = std::sqrt(std::max(0.0, loo.noise_variance));
-  q.approximation_sd = std::sqrt(loo.excess_variance());
+  q.approximation_sd = std::sqrt(approximation_variance_.at(k));
   q.leave_one_out_rms_z = std::sqrt(loo.standardised_residuals.squaredNorm() / n);
   return q;
 }

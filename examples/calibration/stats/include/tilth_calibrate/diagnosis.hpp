@@ -175,7 +175,7 @@ class ModelEmulator {
   // leaves out, from leave-one-out (GaussianProcessLeaveOneOut::excess_variance); part of
   // every predicted variance.
   [[nodiscard]] double approximation_variance(int observable) const {
-    return leave_one_out_.at(static_cast<std::size_t>(observable)).excess_variance();
+    return approximation_variance_.at(static_cast<std::size_t>(observable));
   }
 
  private:
@@ -187,6 +187,7 @@ class ModelEmulator {
   Eigen::MatrixXd unit_points_;
   std::vector<GaussianProcess> processes_;
   std::vector<GaussianProcessLeaveOneOut> leave_one_out_;  // [observable], of the fit's design runs
+  std::vector<double> approximation_variance_;             // [observable], their excess_variance(), output units squared
 };
 
 struct DiagnosisOptions {
