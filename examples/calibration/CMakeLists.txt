@@ -51,17 +51,22 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 configure_file(campaign/embedded_campaigns.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_campaigns.hpp @ONLY)
 
 # The build the run store records beside each run (tilth's version, git commit, compiler, build
-# type), regenerated at every build since a commit needs no reconfigure.
+# type), regenerated at every build since a commit needs no reconfigure. One header per
+# configuration, so that a multi-config generator's Debug and Release builds each name their own.
+set(TILTH_BUILD_ID_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated/$<IF:$<CONFIG:>,no-build-type,$<CONFIG>>)
 add_custom_target(tilth_calibrate_build_id
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/generated/build_id.hpp
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${TILTH_BUILD_ID_DIR}/build_id.hpp
           "-DDESCRIPTION=tilth ${PROJECT_VERSION}, ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}, $<IF:$<CONFIG:>,no build type,$<CONFIG>>"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/campaign/build_id.cmake
-  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/build_id.hpp
+  BYPRODUCTS ${TILTH_BUILD_ID_DIR}/build_id.hpp
   VERBATIM)
 
 file(GLOB TILTH_CAMPAIGN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/campaign/*.cpp)
 target_sources(tilth-calibrate PRIVATE ${TILTH_CAMPAIGN_SOURCES})
-target_include_directories(tilth-calibrate PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/campaign ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# The build id's folder first: a build tree from before it had one holds an older build_id.hpp
+# in generated/, beside the embedded campaigns' header.
+target_include_directories(tilth-calibrate PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/campaign ${TILTH_BUILD_ID_DIR}
+                                                   ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(tilth-calibrate PRIVATE Tilth::experiments SQLite::SQLite3 yaml-cpp)
 add_dependencies(tilth-calibrate tilth_calibrate_build_id)
 if(MPI_CXX_FOUND)

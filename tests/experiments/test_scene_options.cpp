@@ -432,5 +432,12 @@ TEST_SUITE("experiments") {
     CHECK(result.record.find("bed_surface_height")->estimate.value == doctest::Approx(bed).epsilon(0.1));
     CHECK(result.record.find("insertion_depth")->estimate.value > 0.0);
     CHECK(result.record.run->particles == watch->free_spheres);  // the bed's spheres, not the layer's
+    // The packing's slab starts two mean diameters above the glued layer's top, as it starts two
+    // above a smooth floor.
+    const double mean_radius = parameters.number("base_roughness_radius");  // its default
+    const double layer_top = 2.0 * mean_radius;
+    CHECK(layer_top == ex::base_top_height(parameters));
+    CHECK(note_with(result, fmt::format("bed_packing_fraction: the bed between heights {:.4g} and", layer_top + 4.0 * mean_radius)) != "");
+    CHECK(ex::base_top_height(resolve("rod-drop", ex::ParameterSet())) == 0.0);
   }
 }

@@ -88,6 +88,10 @@ void derive_base_roughness(ResolvedParameters& p) {
     p.derive("base_roughness_radius", mean_sphere_radius(particle_sizes(p)), "the mean soil sphere radius");
 }
 
+double base_top_height(const ResolvedParameters& p) {
+  return p.number("base_roughness") > 0.0 ? 2.0 * p.number("base_roughness_radius") : 0.0;
+}
+
 BasePatch BasePatch::disc(double radius) {
   BasePatch patch;
   patch.shape = Shape::disc;

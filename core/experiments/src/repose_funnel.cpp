@@ -106,13 +106,9 @@ void derive_funnel(ResolvedParameters& p) {
   const SizeDistribution sizes = particle_sizes(p);
   // Two mean diameters above what the pile stands on: the plate, or a rough base's glued layer
   // (one glued diameter high), so that a rough and a smooth base leave out the same toe.
-  if (!p.has_value("toe_exclusion_height")) {
-    if (p.number("base_roughness") > 0.0)
-      p.derive("toe_exclusion_height", 2.0 * p.number("base_roughness_radius") + 4.0 * mean_sphere_radius(sizes),
-               "the glued layer's height and the mean sphere diameter");
-    else
-      p.derive("toe_exclusion_height", 4.0 * mean_sphere_radius(sizes), "the mean sphere diameter");
-  }
+  if (!p.has_value("toe_exclusion_height"))
+    p.derive("toe_exclusion_height", base_top_height(p) + 4.0 * mean_sphere_radius(sizes),
+             p.number("base_roughness") > 0.0 ? "the glued layer's height and the mean sphere diameter" : "the mean sphere diameter");
   if (!(p.number("fit_window_low") < p.number("fit_window_high")))
     throw ParameterError(fmt::format("{}: fit_window_low ({}) must be below fit_window_high ({})", e, p.number("fit_window_low"),
                                      p.number("fit_window_high")));

@@ -25,7 +25,8 @@
 // - Rough floor (base_roughness > 0, base_roughness.hpp): the glued layer covers the container
 //   floor (centres within the container radius less one glued radius), in both worlds: the
 //   struck-off copy takes the free spheres only and gets the same layer anew. The layer is left
-//   out of the surface, the packing and the sphere counts.
+//   out of the surface, the packing and the sphere counts, and the packing's slab keeps its
+//   margin from the layer's top, not from the plate.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -285,17 +286,22 @@ ExperimentResult run_rod(const ResolvedParameters& p, std::uint64_t seed, const 
   const Surface surface = bed_surface(particles, p.number("surface_radius"), 2.0 * r_mean);
   if (surface.height.n == 0) throw Error("rod-drop: no sphere lies within surface_radius of the axis; the bed is empty");
   const double surface_height = surface.height.value;
-  // Packing of the bed away from the walls, floor and surface (two diameters off each).
+  // Packing of the bed away from the walls, the floor (a rough floor's glued layer) and the
+  // surface: two mean diameters off each.
   const double margin = 4.0 * r_mean;
+  const double slab_low = base_top_height(p) + margin, slab_high = surface_height - margin, slab_radius = radius - margin;
   Estimate packing;
-  if (radius - margin > 2.0 * r_mean && surface_height - 2.0 * margin > 2.0 * r_mean) {
+  if (slab_radius > 2.0 * r_mean && slab_high - slab_low > 2.0 * r_mean) {
     std::vector<Vec3> centres;
     std::vector<double> radii;
     for (std::size_t k = 0; k < particles.size(); ++k)
       if (!is_glued(particles, k)) centres.push_back(particles.position[k]), radii.push_back(particles.radius[k]);
-    packing = measure_core_packing(centres, radii, Eigen::Vector2d(0.0, 0.0), 0.0, radius - margin, margin, surface_height - margin,
+    packing = measure_core_packing(centres, radii, Eigen::Vector2d(0.0, 0.0), 0.0, slab_radius, slab_low, slab_high,
                                    p.number("soil_density"), 8)
                   .solid_fraction;
+    result.notes.push_back(fmt::format("bed_packing_fraction: the bed between heights {:.4g} and {:.4g} m within {:.4g} m of the axis "
+                                       "(two mean diameters off the walls, the floor{} and the surface)",
+                                       slab_low, slab_high, slab_radius, base_top_height(p) > 0.0 ? "'s glued layer" : ""));
   } else {
     result.notes.push_back("the bed is too small for a packing fraction away from its walls");
   }

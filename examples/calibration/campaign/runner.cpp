@@ -288,7 +288,6 @@ std::vector<std::optional<ex::ObservableRecord>> Runner::run_collecting(const st
                                                                        std::vector<std::string>& failures, std::vector<std::string>& interrupted,
                                                                        bool keep_failures) {
   std::vector<std::optional<ex::ObservableRecord>> records(requests.size());
-  std::vector<bool> failed(requests.size(), false);
   // Failures in the order of the requests, each worded from its stored message, so a failure
   // read back from the store reads as it did when it happened, whatever order runs finished in.
   std::map<std::size_t, std::string> failure_of;
@@ -312,7 +311,6 @@ std::vector<std::optional<ex::ObservableRecord>> Runner::run_collecting(const st
     }
     if (keep_failures && stored && stored->status == RunStatus::failed) {
       // A simulation that failed (no observables) fails the same way again: not rerun.
-      failed[i] = true;
       failure(i, stored->message);
       ++reused_;
       continue;
@@ -361,8 +359,9 @@ std::vector<std::optional<ex::ObservableRecord>> Runner::run_collecting(const st
   if (!pending.empty()) executor_.execute(pending, events);
   for (std::size_t j = 0; j < pending.size(); ++j)
     if (!texts[j].empty()) records[pending_index[j]] = ex::parse_observable_file(texts[j], pending[j].label).records.at(0);
+  // A repeat of a key takes the first request's record; a stored failure is in no first_of_key.
   for (std::size_t i = 0; i < requests.size(); ++i)
-    if (!records[i] && !failed[i]) records[i] = records[first_of_key.at(requests[i].run_key)];
+    if (!records[i] && failure_of.count(i) == 0) records[i] = records[first_of_key.at(requests[i].run_key)];
   for (auto& [i, line] : failure_of) failures.push_back(std::move(line));
   return records;
 }

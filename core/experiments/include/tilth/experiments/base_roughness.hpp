@@ -47,6 +47,12 @@ namespace tilth::experiments {
 // smooth base; throws ParameterError naming the key.
 void derive_base_roughness(ResolvedParameters& parameters);
 
+// The height (m) above the plate of what the free soil stands on: a rough base's glued layer
+// top (one glued diameter, 2 base_roughness_radius), 0 on a smooth base. A measurement that
+// leaves out the soil next to the base counts its margin from here, so a rough and a smooth
+// base leave out the same soil.
+[[nodiscard]] double base_top_height(const ResolvedParameters& parameters);
+
 // The region of a surface, in its own frame (the surface at z = 0, +z out of it), that the
 // glued spheres' centres are spread over.
 struct BasePatch {
