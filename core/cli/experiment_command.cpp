@@ -103,6 +103,8 @@ int experiment_command(const std::vector<std::string>& args) {
     if (arg == "--help" || arg == "-h") {
       fmt::print("{}: {}\nscale: {}\nparameters (--set key=value):\n{}", definition.name, definition.summary, definition.scale,
                  ex::describe_parameters(definition.parameters()));
+      fmt::print("observables (those a run could measure):\n");
+      for (const auto& spec : definition.observables()) fmt::print("  {} ({})\n", spec.name, spec.unit);
       return 0;
     }
     if (arg == "--set") parameters.assign(value());

@@ -233,6 +233,7 @@ TEST_SUITE("campaign") {
     // The response surface's box stays short of the step that failed: past the last step left it
     // reaches half a step, not a whole one (which would be the failed point itself).
     const auto box = tilth::calibration::read_csv(cut / "tables" / "box_behnken.csv");
+    const std::string cut_box = read_text_file(cut / "tables" / "box_behnken.csv");
     for (const char* factor : {"C", "G", "E"}) {
       CAPTURE(factor);
       const double step1 = steepest.number(0, steepest.column(factor)), step2 = steepest.number(1, steepest.column(factor));
@@ -255,6 +256,29 @@ TEST_SUITE("campaign") {
     CHECK_MESSAGE(retried.err.find("1 run(s) stored as failed are simulated again") != std::string::npos, retried.err);
     CHECK(count_status(stored_runs(cut / "runs.sqlite"), "failed") == 0);
     CHECK(read_text_file(cut / "tables" / "steepest.csv") == read_text_file(reference() / "tables" / "steepest.csv"));
+
+    // A step whose response is only a bound (the rig's limit reached) has no value to steer by:
+    // it ends the path as a failed one does, though its run finished.
+    const fs::path censored = with_reference_store("steepest-censored");
+    {
+      sqlite3* db = nullptr;
+      REQUIRE(sqlite3_open_v2((censored / "runs.sqlite").c_str(), &db, SQLITE_OPEN_READWRITE, nullptr) == SQLITE_OK);
+      CHECK(sqlite3_exec(db,
+                         "UPDATE runs SET observables = replace(observables, 'repose_angle: {value: ', 'repose_angle: {bound: lower, value: ') "
+                         "WHERE label = 'steepest step 3'",
+                         nullptr, nullptr, nullptr) == SQLITE_OK);
+      CHECK(sqlite3_changes(db) == 1);
+      sqlite3_close(db);
+    }
+    const Result bounded =
+        calibrate({"run", tiny_campaign.string(), "--out", censored.string(), "--resume", "--quiet"}, work / "steepest-censored.log");
+    REQUIRE_MESSAGE(bounded.status == 0, bounded.err);
+    const std::string censored_md = read_text_file(censored / "report.md");
+    CHECK_MESSAGE(censored_md.find("The path ends at step 2 of 3: step 3 could not be measured (steepest step 3 (repose-funnel, seed") !=
+                      std::string::npos,
+                  censored_md);
+    CHECK(censored_md.find("the run reached its limit: repose_angle >") != std::string::npos);
+    CHECK(read_text_file(censored / "tables" / "box_behnken.csv") == cut_box);  // the same box as for a failed step 3
 
     const fs::path short_path = with_reference_store("steepest-too-short");
     fail_step(short_path / "runs.sqlite", 2);
@@ -285,6 +309,32 @@ TEST_SUITE("campaign") {
         {"factor_carried_twice", "max_factors: 3}", "max_factors: 3, factors: [G, C, G]}", "screening.factors", "'G' is listed twice"},
         {"response_model", "box_behnken: {centre_points: 3}", "box_behnken: {centre_points: 3, model: quadratik}", "box_behnken.model",
          "quadratik"},
+        {"cubic_on_three_levels", "box_behnken: {centre_points: 3}", "box_behnken: {centre_points: 3, model: cubic}", "box_behnken.model",
+         "three levels, so it cannot estimate"},
+        {"repeated_key", "steepest: {runs: 3, step: 0.5}", "steepest: {runs: 3, step: 0.5, step: -3}", "steepest.step", "given twice"},
+        {"unknown_observable", "observable: repose_angle, sd: 1.0}", "observable: angle_of_repose, sd: 1.0}", "target.observable",
+         "repose-funnel reports no observable 'angle_of_repose'; it reports: repose_angle,"},
+        {"measured_in_mm", "measurements: ../../../examples/calibration/campaigns/paper_measurements.yaml",
+         "measurements: " + (fs::path(TILTH_CAMPAIGN_TEST_DATA) / "measurements_in_mm.yaml").string(), "verification[1].observable",
+         "insertion_depth of rod-drop in 'mm', the simulation reports it in 'm'"},
+        {"symbol_not_a_name", "{symbol: C, parameter", "{symbol: C-1, parameter", "factors", "'C-1'"},
+        {"alpha", "max_factors: 3}", "max_factors: 3, alpha: 7}", "screening.alpha", "0 < alpha < 1"},
+        {"factor_unknown_to_verification", "{symbol: E, parameter: steel_friction, low: 0.3, high: 0.9}",
+         "{symbol: E, parameter: funnel_half_angle, low: 25, high: 35}", "verification[1]", "factor E (funnel_half_angle) at 25"},
+        {"too_many_factors_for_the_default_screening",
+         "  - {symbol: G, parameter: surface_energy, low: 0.2, high: 2.0}\nscreening: {runs: 12, centre_points: 2",
+         "  - {symbol: G, parameter: surface_energy, low: 0.2, high: 2.0}\n"
+         "  - {symbol: A, parameter: soil_restitution, low: 0.2, high: 0.8}\n"
+         "  - {symbol: B, parameter: soil_friction, low: 0.3, high: 0.9}\n"
+         "  - {symbol: D, parameter: steel_restitution, low: 0.2, high: 0.8}\n"
+         "  - {symbol: F, parameter: steel_rolling_friction, low: 0.1, high: 0.3}\n"
+         "  - {symbol: H, parameter: soil_density, low: 2000, high: 2600}\n"
+         "  - {symbol: J, parameter: soil_shear_modulus, low: 1e7, high: 2e7}\n"
+         "  - {symbol: K, parameter: soil_poisson_ratio, low: 0.3, high: 0.4}\n"
+         "  - {symbol: L, parameter: steel_poisson_ratio, low: 0.25, high: 0.35}\n"
+         "  - {symbol: M, parameter: steel_density, low: 7000, high: 8000}\n"
+         "screening: {centre_points: 2",
+         "screening.runs", "room for 11 factors, and the campaign has 12 (set screening.runs: 20 or 24)"},
     };
     for (const auto& c : cases) {
       CAPTURE(c.name);
@@ -298,6 +348,12 @@ TEST_SUITE("campaign") {
       CHECK_MESSAGE(r.err.find(c.expected_text) != std::string::npos, r.err);
       CHECK_FALSE(fs::exists(out / "runs.sqlite"));  // nothing was simulated or even queued
     }
+    // --full names the embedded paper-scale campaign: beside a campaign file it would be ignored.
+    const fs::path full_out = work / "bad" / "full_with_file";
+    const Result full = calibrate({"run", tiny_campaign.string(), "--full", "--out", full_out.string(), "--quiet"}, work / "full_with_file.log");
+    CHECK(full.status != 0);
+    CHECK_MESSAGE(full.err.find("--full chooses the embedded paper-scale campaign") != std::string::npos, full.err);
+    CHECK_FALSE(fs::exists(full_out / "runs.sqlite"));
   }
 }
 

@@ -28,6 +28,17 @@ file(GLOB_RECURSE partial "${WORK_DIR}/*.part")
 if(partial)
   message(FATAL_ERROR "temporary files left behind: ${partial}")
 endif()
+# A measurement in another unit than the simulator reports is refused before any simulation,
+# not compared as if it were in the simulator's.
+set(units_dir "${WORK_DIR}-units")
+file(REMOVE_RECURSE "${units_dir}")
+file(WRITE "${units_dir}/measured.yaml" "source: physical\nrecords:\n  - experiment: rod-drop\n    conditions: {drop_height: 0.2}\n"
+                                        "    observables:\n      insertion_depth: {value: 22, sd: 1, n: 1, unit: mm}\n")
+execute_process(COMMAND ${PROGRAM} diagnose "${units_dir}/measured.yaml" --simulator analytic --out "${units_dir}/out" --quiet
+                RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(status EQUAL 0 OR NOT err MATCHES "the file gives it in 'mm', the simulator reports it in 'm'")
+  message(FATAL_ERROR "a measurement in mm against a simulator in m was not refused (status ${status}):\n${out}${err}")
+endif()
 # --seed-noise scales the stand-in's run-to-run noise: recorded in twin.json with the noise of
 # one run, and used again by twin diagnose (the report names the simulator); refused where it
 # has no meaning.

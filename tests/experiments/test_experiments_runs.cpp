@@ -43,6 +43,16 @@ std::string read_text(const std::filesystem::path& path) {
   return text.str();
 }
 
+// Every observable of a run is one its experiment declares (ExperimentDefinition::observables),
+// with the declared unit: what a campaign checks a measurement file against.
+void check_declared(const ex::ExperimentResult& result) {
+  for (const auto& o : result.record.observables) {
+    CAPTURE(o.name);
+    const ex::ObservableSpec spec = ex::observable_spec(result.record.experiment, o.name);
+    CHECK(spec.unit == o.unit);
+  }
+}
+
 }  // namespace
 
 TEST_SUITE("experiments") {
@@ -57,6 +67,8 @@ TEST_SUITE("experiments") {
     const auto result = ex::run_experiment(
         "repose-funnel", ex::ParameterSet().set("particles", 800.0).set("outlet_height", 0.03).set("generation_rate", 20000.0), 1, options);
     INFO(file_text(result));
+    check_declared(result);
+    CHECK(result.record.observables.size() >= 15);
     CHECK(result.record.run->stop_reason == "at_rest");
     const double angle = value_of(result, "repose_angle");
     CHECK(angle > 15.0);
@@ -84,6 +96,7 @@ TEST_SUITE("experiments") {
     const double bed = parameters.number("bed_depth");
     const auto first = ex::run_experiment(parameters, 7, quiet());
     INFO(file_text(first));
+    check_declared(first);
     const double depth = value_of(first, "insertion_depth");
     CHECK(depth > 0.0);
     CHECK(depth < bed);
@@ -127,10 +140,19 @@ TEST_SUITE("experiments") {
                                                .set("tilt_rate", 5.0),
                                            1, options);
     INFO(file_text(result));
+    check_declared(result);
     const double limit = std::atan(0.40) * 180.0 / std::numbers::pi;  // 21.80 deg
     CHECK(value_of(result, "sliding_angle") == doctest::Approx(limit).epsilon(1.5 / limit));
     CHECK(value_of(result, "static_friction") == doctest::Approx(std::tan(value_of(result, "sliding_angle") * std::numbers::pi / 180.0)));
     CHECK(std::filesystem::file_size(out / "slope_trace.csv") > 0);
+  }
+
+  TEST_CASE("each experiment's observables: an unknown name is refused, listing those it reports") {
+    CHECK(ex::observable_spec("rod-drop", "insertion_depth").unit == "m");
+    CHECK(ex::observable_spec("repose-funnel", "bulk_density").unit == "kg/m^3");
+    CHECK_THROWS_WITH_AS((void)ex::observable_spec("repose-funnel", "angle_of_repose"),
+                         doctest::Contains("repose-funnel reports no observable 'angle_of_repose'; it reports: repose_angle, repose_angle_left"),
+                         tilth::Error);
   }
 
   TEST_CASE("slope-friction: a lump that never slides is reported as a lower bound") {

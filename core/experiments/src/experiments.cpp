@@ -26,6 +26,15 @@ const ExperimentDefinition& experiment_definition(const std::string& name) {
   throw Error(fmt::format("unknown experiment '{}'; the experiments are: {}", name, names));
 }
 
+ObservableSpec observable_spec(const std::string& experiment, const std::string& name) {
+  const auto specs = experiment_definition(experiment).observables();
+  for (const auto& spec : specs)
+    if (spec.name == name) return spec;
+  std::string names;
+  for (const auto& spec : specs) names += (names.empty() ? "" : ", ") + spec.name;
+  throw Error(fmt::format("{} reports no observable '{}'; it reports: {}", experiment, name, names));
+}
+
 ResolvedParameters resolve_parameters(const std::string& experiment, const ParameterSet& requested) {
   const ExperimentDefinition& definition = experiment_definition(experiment);
   ResolvedParameters resolved = resolve_against(definition.name, definition.parameters(), requested);

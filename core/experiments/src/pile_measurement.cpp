@@ -664,31 +664,45 @@ PileMeasurement summarise_pile(ProfileMeasurement profile, std::optional<SectorM
   return p;
 }
 
+namespace {
+struct PileObservable {
+  const char* name;
+  Estimate PileMeasurement::*estimate;
+  const char* unit;
+};
+constexpr std::array<PileObservable, 15> pile_observables = {{
+    {"repose_angle", &PileMeasurement::repose_angle, "deg"},
+    {"repose_angle_left", &PileMeasurement::repose_angle_left, "deg"},
+    {"repose_angle_right", &PileMeasurement::repose_angle_right, "deg"},
+    {"repose_angle_sectors", &PileMeasurement::repose_angle_sectors, "deg"},
+    {"repose_angle_sectors_sd", &PileMeasurement::repose_angle_sectors_sd, "deg"},
+    {"asymmetry", &PileMeasurement::asymmetry, "deg"},
+    {"pile_height", &PileMeasurement::pile_height, "m"},
+    {"pile_base_radius", &PileMeasurement::pile_base_radius, "m"},
+    {"pile_toe_radius", &PileMeasurement::pile_toe_radius, "m"},
+    {"toe_runout", &PileMeasurement::toe_runout, "m"},
+    {"flank_curvature", &PileMeasurement::flank_curvature, "1/m"},
+    {"flank_sagitta", &PileMeasurement::flank_sagitta, "m"},
+    {"apex_rounding", &PileMeasurement::apex_rounding, "m"},
+    {"core_solid_fraction", &PileMeasurement::core_solid_fraction, "1"},
+    {"bulk_density", &PileMeasurement::bulk_density, "kg/m^3"},
+}};
+}  // namespace
+
 std::vector<Observable> PileMeasurement::observables() const {
-  const std::array<std::tuple<const char*, const Estimate*, const char*>, 15> all = {{
-      {"repose_angle", &repose_angle, "deg"},
-      {"repose_angle_left", &repose_angle_left, "deg"},
-      {"repose_angle_right", &repose_angle_right, "deg"},
-      {"repose_angle_sectors", &repose_angle_sectors, "deg"},
-      {"repose_angle_sectors_sd", &repose_angle_sectors_sd, "deg"},
-      {"asymmetry", &asymmetry, "deg"},
-      {"pile_height", &pile_height, "m"},
-      {"pile_base_radius", &pile_base_radius, "m"},
-      {"pile_toe_radius", &pile_toe_radius, "m"},
-      {"toe_runout", &toe_runout, "m"},
-      {"flank_curvature", &flank_curvature, "1/m"},
-      {"flank_sagitta", &flank_sagitta, "m"},
-      {"apex_rounding", &apex_rounding, "m"},
-      {"core_solid_fraction", &core_solid_fraction, "1"},
-      {"bulk_density", &bulk_density, "kg/m^3"},
-  }};
   std::vector<Observable> out;
-  for (const auto& [name, estimate, unit] : all) {
-    if (std::isfinite(estimate->value)) {
-      out.push_back(Observable{name, *estimate, unit});
+  for (const auto& [name, estimate, unit] : pile_observables) {
+    if (std::isfinite((this->*estimate).value)) {
+      out.push_back(Observable{name, this->*estimate, unit});
     }
   }
   return out;
+}
+
+std::vector<ObservableSpec> PileMeasurement::observable_specs() {
+  std::vector<ObservableSpec> specs;
+  for (const auto& entry : pile_observables) specs.push_back({entry.name, entry.unit});
+  return specs;
 }
 
 std::optional<std::pair<double, double>> fit_window_heights(double window_low, double window_high, double pile_height,

@@ -313,6 +313,12 @@ ExperimentResult run_funnel(const ResolvedParameters& p, std::uint64_t seed, con
   return result;
 }
 
+std::vector<ObservableSpec> funnel_observables() {
+  auto specs = PileMeasurement::observable_specs();
+  specs.push_back({"discharge_time", "s"});
+  return specs;
+}
+
 }  // namespace
 
 const ExperimentDefinition& repose_funnel_definition() {
@@ -323,6 +329,7 @@ const ExperimentDefinition& repose_funnel_definition() {
       funnel_parameters,
       derive_funnel,
       run_funnel,
+      funnel_observables,
   };
   return definition;
 }

@@ -402,6 +402,11 @@ ExperimentResult run_rod(const ResolvedParameters& p, std::uint64_t seed, const 
   return result;
 }
 
+std::vector<ObservableSpec> rod_observables() {
+  return {{"insertion_depth", "m"},    {"peak_deceleration", "m/s^2"},  {"time_to_rest", "s"}, {"impact_speed", "m/s"},
+          {"bed_surface_height", "m"}, {"bed_packing_fraction", "1"}, {"rod_tilt", "deg"}};
+}
+
 }  // namespace
 
 const ExperimentDefinition& rod_drop_definition() {
@@ -412,6 +417,7 @@ const ExperimentDefinition& rod_drop_definition() {
       rod_parameters,
       derive_rod,
       run_rod,
+      rod_observables,
   };
   return definition;
 }

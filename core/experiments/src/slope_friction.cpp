@@ -363,6 +363,8 @@ ExperimentResult run_slope(const ResolvedParameters& p, std::uint64_t seed, cons
   return result;
 }
 
+std::vector<ObservableSpec> slope_observables() { return {{"sliding_angle", "deg"}, {"static_friction", "1"}}; }
+
 }  // namespace
 
 const ExperimentDefinition& slope_friction_definition() {
@@ -373,6 +375,7 @@ const ExperimentDefinition& slope_friction_definition() {
       slope_parameters,
       derive_slope,
       run_slope,
+      slope_observables,
   };
   return definition;
 }

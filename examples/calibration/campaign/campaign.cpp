@@ -34,12 +34,7 @@ const Factor& Campaign::factor(const std::string& symbol) const {
 Campaign load_campaign(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) throw CampaignError(fmt::format("{}: campaign file not found", path.string()));
   const Reader r(path);
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path.string());
-  } catch (const YAML::Exception& e) {
-    throw CampaignError(fmt::format("{}:{}:{}: {}", path.string(), e.mark.line + 1, e.mark.column + 1, e.msg));
-  }
+  const YAML::Node root = r.load("campaign file");
   r.only(root, "", {"name", "description", "seed", "measurements", "target", "settings", "factors", "screening", "steepest",
                     "box_behnken", "verification", "paper_data"});
   Campaign c;
@@ -77,6 +72,23 @@ Campaign load_campaign(const std::filesystem::path& path) {
       r.fail(node, key, e.what());
     }
   };
+  // An observable the experiment reports, measured in the unit the simulation reports it in.
+  const auto check_observable = [&](const YAML::Node& node, const std::string& key, const std::string& experiment,
+                                    const std::string& observable) {
+    ex::ObservableSpec spec;
+    try {
+      spec = ex::observable_spec(experiment, observable);
+    } catch (const std::exception& e) {
+      r.fail(node, key, e.what());
+    }
+    const ex::Observable* m = measured(experiment, observable);
+    if (!m) r.fail(node, key, fmt::format("the measurement file {} has no {} for {}", c.measurements.string(), observable, experiment));
+    if (m->unit != spec.unit)
+      r.fail(node, key,
+             fmt::format("the measurement file {} gives {} of {} in '{}', the simulation reports it in '{}': convert the measurement",
+                         c.measurements.string(), observable, experiment, m->unit, spec.unit));
+    return m;
+  };
 
   // The target: a measured observable with an sd (the file's, or one the campaign states).
   const YAML::Node target = root["target"];
@@ -85,11 +97,7 @@ Campaign load_campaign(const std::filesystem::path& path) {
   c.target.experiment = r.text(target, "target", "experiment");
   check_experiment(target["experiment"], "target.experiment", c.target.experiment);
   c.target.observable = r.text(target, "target", "observable");
-  const ex::Observable* goal = measured(c.target.experiment, c.target.observable);
-  if (!goal)
-    r.fail(target["observable"], "target.observable",
-           fmt::format("the measurement file {} has no {} for {}", c.measurements.string(), c.target.observable,
-                       c.target.experiment));
+  const ex::Observable* goal = check_observable(target["observable"], "target.observable", c.target.experiment, c.target.observable);
   if (goal->estimate.lower_bound)
     r.fail(target["observable"], "target.observable",
            fmt::format("the measurement file {} gives only a lower bound for {} (bound: lower); a target needs a value", c.measurements.string(),
@@ -112,7 +120,13 @@ Campaign load_campaign(const std::filesystem::path& path) {
   // Factors: parameters of the target experiment, screening levels inside the valid range.
   const YAML::Node factors = root["factors"];
   if (!factors || !factors.IsSequence() || factors.size() < 2) r.fail(root, "factors", "must list at least two factors");
-  const auto& settings_target = c.settings_for(c.target.experiment);
+  // An experiment's parameters with its settings and one factor's parameter at `at`; throws
+  // ParameterError naming the key.
+  const auto resolve_with = [&](const std::string& experiment, const std::string& parameter, double at) {
+    Settings s = c.settings_for(experiment);
+    s.emplace_back(parameter, fmt::format("{}", at));
+    return ex::resolve_parameters(experiment, parameter_set(s));
+  };
   for (std::size_t i = 0; i < factors.size(); ++i) {
     const YAML::Node f = factors[i];
     const std::string key = fmt::format("factors[{}]", i);
@@ -127,10 +141,8 @@ Campaign load_campaign(const std::filesystem::path& path) {
       if (other.symbol == factor.symbol || other.parameter == factor.parameter)
         r.fail(f, key, fmt::format("factor {} ({}) is listed twice", factor.symbol, factor.parameter));
     for (const char* level : {"low", "high"}) {
-      Settings s = settings_target;
-      s.emplace_back(factor.parameter, fmt::format("{}", std::string(level) == "low" ? factor.low : factor.high));
       try {
-        const auto resolved = ex::resolve_parameters(c.target.experiment, parameter_set(s));
+        const auto resolved = resolve_with(c.target.experiment, factor.parameter, std::string(level) == "low" ? factor.low : factor.high);
         std::tie(factor.valid_min, factor.valid_max) = valid_interval(resolved.spec(factor.parameter));
       } catch (const std::exception& e) {
         r.fail(f[level], key + "." + level, e.what());
@@ -138,20 +150,39 @@ Campaign load_campaign(const std::filesystem::path& path) {
     }
     c.factors.push_back(factor);
   }
+  // Symbols are the response models' term names (A, AB, A2): identifiers, checked now rather
+  // than at the first fit, after the screening's runs.
+  {
+    std::vector<FactorRange> ranges;
+    for (const auto& f : c.factors) ranges.push_back({f.symbol, f.low, f.high});
+    try {
+      validate_factors(ranges);
+    } catch (const std::exception& e) {
+      r.fail(factors, "factors", fmt::format("{} (a symbol names the factor in the models' terms: A, AB, A2)", e.what()));
+    }
+  }
 
-  if (const YAML::Node s = root["screening"]) {
-    r.only(s, "screening", {"runs", "centre_points", "alpha", "max_factors", "factors"});
-    c.screening_runs = r.integer_or(s, "screening", "runs", 12, 4, 48);
-    // The designs the later stages build, checked now rather than hours into the campaign.
+  // The designs the later stages build, checked now rather than hours into the campaign (the
+  // screening's size also without a `screening:` block: its default).
+  const YAML::Node screening = root["screening"];
+  if (screening) {
+    r.only(screening, "screening", {"runs", "centre_points", "alpha", "max_factors", "factors"});
+    c.screening_runs = r.integer_or(screening, "screening", "runs", c.screening_runs, 4, 48);
+  }
+  {
+    const YAML::Node where = screening && screening["runs"] ? screening["runs"] : (screening ? screening : factors);
     const std::vector<int> sizes = plackett_burman_run_options();
     if (std::find(sizes.begin(), sizes.end(), c.screening_runs) == sizes.end())
-      r.fail(s["runs"], "screening.runs", fmt::format("Plackett-Burman designs here have 12, 20 or 24 runs, not {}", c.screening_runs));
+      r.fail(where, "screening.runs", fmt::format("Plackett-Burman designs here have 12, 20 or 24 runs, not {}", c.screening_runs));
     if (c.screening_runs - 1 < static_cast<int>(c.factors.size()))
-      r.fail(s["runs"], "screening.runs",
-             fmt::format("a {}-run Plackett-Burman design has room for {} factors, and the campaign has {}", c.screening_runs,
-                         c.screening_runs - 1, c.factors.size()));
+      r.fail(where, "screening.runs",
+             fmt::format("a {}-run Plackett-Burman design has room for {} factors, and the campaign has {}{}", c.screening_runs,
+                         c.screening_runs - 1, c.factors.size(), screening && screening["runs"] ? "" : " (set screening.runs: 20 or 24)"));
+  }
+  if (const YAML::Node s = screening) {
     c.screening_centre = r.integer_or(s, "screening", "centre_points", 3, 0, 20);
     c.screening_alpha = r.number_or(s, "screening", "alpha", 0.05);
+    if (!(c.screening_alpha > 0.0 && c.screening_alpha < 1.0)) r.fail(s["alpha"], "screening.alpha", "must be a probability: 0 < alpha < 1");
     // A response surface needs two factors at least (a central composite), Box-Behnken 3 to 7.
     c.screening_max = r.integer_or(s, "screening", "max_factors", 4, 2, 7);
     if (const YAML::Node chosen = s["factors"]) {
@@ -185,11 +216,19 @@ Campaign load_campaign(const std::filesystem::path& path) {
     // Its terms are checked against every factor: those carried on are known only after screening.
     std::vector<std::string> symbols;
     for (const auto& f : c.factors) symbols.push_back(f.symbol);
+    std::vector<Term> terms;
     try {
-      (void)model_terms(c.bbd_model, symbols);
+      terms = model_terms(c.bbd_model, symbols);
     } catch (const std::exception& e) {
       r.fail(s["model"], "box_behnken.model", e.what());
     }
+    // Box-Behnken and face-centred designs set each factor at three levels: no power above two.
+    for (const Term& term : terms)
+      if (std::any_of(term.powers.begin(), term.powers.end(), [](int power) { return power > 2; }))
+        r.fail(s["model"], "box_behnken.model",
+               fmt::format("the design sets each factor at three levels, so it cannot estimate {}: at most quadratic terms (linear, "
+                           "2fi, quadratic, or terms: up to squares)",
+                           term_name(term, symbols)));
     c.bbd_reduce = r.boolean_or(s, "box_behnken", "reduce", c.bbd_reduce);
     c.bbd_centre_step = r.integer_or(s, "box_behnken", "centre_step", 0, 0, c.steepest_runs);
   }
@@ -206,11 +245,18 @@ Campaign load_campaign(const std::filesystem::path& path) {
       } catch (const std::exception& e) {
         r.fail(v[i], key, e.what());
       }
+      // A verification run takes every factor at the optimum, so each must be a parameter of
+      // this experiment too, valid over the factor's range.
+      for (const auto& f : c.factors)
+        for (const double at : {f.low, f.high}) {
+          try {
+            (void)resolve_with(check.experiment, f.parameter, at);
+          } catch (const std::exception& e) {
+            r.fail(v[i], key, fmt::format("factor {} ({}) at {}: {}", f.symbol, f.parameter, at, e.what()));
+          }
+        }
       check.observable = r.text(v[i], key, "observable");
-      const ex::Observable* m = measured(check.experiment, check.observable);
-      if (!m)
-        r.fail(v[i]["observable"], key + ".observable",
-               fmt::format("the measurement file {} has no {} for {}", c.measurements.string(), check.observable, check.experiment));
+      const ex::Observable* m = check_observable(v[i]["observable"], key + ".observable", check.experiment, check.observable);
       if (m->estimate.lower_bound)
         r.fail(v[i]["observable"], key + ".observable",
                fmt::format("the measurement file {} gives only a lower bound for {} (bound: lower); a verification needs a value",

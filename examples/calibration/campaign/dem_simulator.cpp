@@ -65,15 +65,8 @@ Settings DiagnosisSuite::settings_for(const std::string& experiment) const {
 }
 
 DiagnosisSuite load_diagnosis_suite(const std::filesystem::path& file) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file.string());
-  } catch (const YAML::BadFile&) {
-    throw CampaignError(fmt::format("{}: cannot read the diagnosis suite", file.string()));
-  } catch (const YAML::Exception& e) {
-    throw CampaignError(fmt::format("{}:{}:{}: {}", file.string(), e.mark.line + 1, e.mark.column + 1, e.msg));
-  }
   const Reader r(file);
+  const YAML::Node root = r.load("diagnosis suite");
   r.only(root, "", {"name", "description", "settings", "groups", "calibration", "design"});
   DiagnosisSuite suite;
   suite.file = file;
@@ -95,7 +88,14 @@ DiagnosisSuite load_diagnosis_suite(const std::filesystem::path& file) {
     const YAML::Node observables = node["observables"];
     if (!observables || !observables.IsSequence() || observables.size() == 0) r.fail(node, key + ".observables", "must be a non-empty list");
     std::vector<std::string> names;
-    for (const auto& o : observables) names.push_back(o.as<std::string>());
+    for (const auto& o : observables) {
+      names.push_back(o.as<std::string>());
+      try {
+        (void)ex::observable_spec(experiment, names.back());
+      } catch (const std::exception& e) {
+        r.fail(o, key + ".observables", e.what());
+      }
+    }
     const YAML::Node conditions = node["conditions"];
     std::vector<Settings> list;
     if (!conditions) list.emplace_back();
@@ -158,8 +158,7 @@ std::vector<dx::ObservableId> DemSimulator::observables() const {
   std::vector<dx::ObservableId> ids;
   for (const auto& group : suite_.groups)
     for (const auto& name : group.observables) {
-      const auto unit = units_.find({group.experiment, name});
-      ids.push_back({group.experiment, group.condition_text(), name, unit == units_.end() ? "" : unit->second});
+      ids.push_back({group.experiment, group.condition_text(), name, ex::observable_spec(group.experiment, name).unit});
     }
   return ids;
 }
@@ -238,7 +237,6 @@ dx::RunOutputs DemSimulator::simulate(const dx::ModelSpec& model, const Eigen::M
       for (const auto& name : group.observables) {
         if (record)
           if (const auto* o = record->find(name); o && std::isfinite(o->estimate.value)) {
-            units_[{group.experiment, name}] = o->unit;
             out.value(i, column) = o->estimate.value;
             out.lower_bound(i, column) = o->estimate.lower_bound;
           }

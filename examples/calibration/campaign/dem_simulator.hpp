@@ -18,7 +18,6 @@
 //   stiffness       soil_shear_modulus = 1.15e7 Pa x 10^stiffness_log_ratio
 // and one decoy a twin may hide: decoy-friction, soil_friction = 0.6 + soil_friction_shift.
 #include <filesystem>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -71,8 +70,6 @@ class DemSimulator final : public diagnosis::Simulator {
   DiagnosisSuite suite_;
   Runner& runner_;
   std::vector<std::string> failures_;
-  // Each observable's unit as the experiments report it ("deg", "m"), once a run has given it.
-  std::map<std::pair<std::string, std::string>, std::string> units_;
 };
 
 }  // namespace tilth::calibration::campaign

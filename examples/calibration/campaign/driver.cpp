@@ -259,18 +259,31 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
   // The path ends at its first failed step: a run that cannot be measured there (a funnel that
   // no longer pours, a pile that runs off the plate) has left the region the experiment can
   // measure, and the same seed fails the same way on every resume, so it is recorded as failed
-  // and not rerun. The Box-Behnken design needs a best step with a neighbour: two steps at least.
+  // and not rerun. So does a step whose response is missing or only a bound (a lump that has
+  // not slid at the rig's largest angle): there is no value to steer by. The Box-Behnken design
+  // needs a best step with a neighbour: two steps at least.
   std::vector<std::string> path_failures;
   const auto path_runs = runner.run_allowing_failures("steepest ascent", requests, path_failures);
   std::vector<ex::ObservableRecord> path_records;
-  for (const auto& r : path_runs) {
-    if (!r) break;
-    path_records.push_back(*r);
+  std::string path_break;
+  for (std::size_t p = 0; p < path_runs.size(); ++p) {
+    // The failures come in the order of the steps: the first is that of the first step without a record.
+    if (!path_runs[p]) {
+      path_break = path_failures.front();
+      break;
+    }
+    const ex::Observable* o = path_runs[p]->find(target.observable);
+    if (!o || !std::isfinite(o->estimate.value) || o->estimate.lower_bound) {
+      path_break = fmt::format("{} ({}, seed {}): {}", requests[p].label, target.experiment, requests[p].seed,
+                               o && o->estimate.lower_bound
+                                   ? fmt::format("the run reached its limit: {} > {} (a lower bound, not a value)", target.observable, o->estimate.value)
+                                   : fmt::format("the run measured no {}", target.observable));
+      break;
+    }
+    path_records.push_back(*path_runs[p]);
   }
   const std::size_t path_end = path_records.size();
   const bool path_cut = path_end < path_runs.size();
-  // The failures come in the order of the steps: the first is the step that ends the path.
-  const std::string path_break = path_cut ? path_failures.front() : std::string();
   if (path_cut && path_end < 2)
     throw CampaignError(fmt::format("steepest ascent: step {} failed, which leaves {} step(s) before it; the response surface needs two "
                                     "(recorded in {}; {}):\n  {}",
@@ -350,13 +363,21 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
     }
     requests.push_back(request_at(c, target.experiment, ordered, fmt::format("box-behnken run {}", i + 1), seed_of(c, 3, static_cast<std::size_t>(i))));
   }
+  // The model's terms over the factors carried on, before the runs: a term naming a factor
+  // the screening did not carry cannot be fitted.
+  std::vector<std::string> box_names;
+  for (const auto& b : box) box_names.push_back(b.name);
+  std::vector<Term> terms;
+  try {
+    terms = model_terms(c.bbd_model, box_names);
+  } catch (const std::exception& e) {
+    throw CampaignError(fmt::format("{}: box_behnken.model: {} (the response surface's factors are those carried on from the screening)",
+                                    c.file.string(), e.what()));
+  }
   const auto bbd_records = runner.run("box-behnken", requests);
   Eigen::VectorXd bbd_y(bbd_actual.rows());
   for (Eigen::Index i = 0; i < bbd_y.size(); ++i)
     bbd_y(i) = response_of(bbd_records[static_cast<std::size_t>(i)], target.observable, requests[static_cast<std::size_t>(i)].label);
-  std::vector<std::string> box_names;
-  for (const auto& b : box) box_names.push_back(b.name);
-  const auto terms = model_terms(c.bbd_model, box_names);
   ReducedFit reduced;
   if (c.bbd_reduce) reduced = reduce_backward(box, terms, bbd_actual, bbd_y, target.observable);
   else reduced.fit = fit_model(box, terms, bbd_actual, bbd_y, target.observable);

@@ -26,6 +26,23 @@ class Reader {
  public:
   explicit Reader(std::filesystem::path file) : file_(std::move(file)) {}
 
+  // The file's top-level mapping (`what` names the file's kind in messages). A key given twice
+  // in any mapping is refused: YAML's parser keeps both and a lookup takes the first, so the
+  // second would be silently ignored.
+  [[nodiscard]] YAML::Node load(const std::string& what) const {
+    YAML::Node root;
+    try {
+      root = YAML::LoadFile(file_.string());
+    } catch (const YAML::BadFile&) {
+      throw CampaignError(fmt::format("{}: cannot read the {}", file_.string(), what));
+    } catch (const YAML::Exception& e) {
+      throw CampaignError(fmt::format("{}:{}:{}: {}", file_.string(), e.mark.line + 1, e.mark.column + 1, e.msg));
+    }
+    if (!root.IsMap()) throw CampaignError(fmt::format("{}: the {} must be a mapping of keys (is the file empty?)", file_.string(), what));
+    refuse_repeated_keys(root, "");
+    return root;
+  }
+
   [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& what) const {
     const YAML::Mark mark = node.Mark();
     if (mark.line >= 0)
@@ -81,6 +98,21 @@ class Reader {
     if (v == "true") return true;
     if (v == "false") return false;
     fail(map[key], join(parent, key), "must be true or false");
+  }
+
+  void refuse_repeated_keys(const YAML::Node& node, const std::string& key) const {
+    if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) refuse_repeated_keys(node[i], fmt::format("{}[{}]", key, i));
+    } else if (node.IsMap()) {
+      std::vector<std::string> seen;
+      for (const auto& entry : node) {
+        const auto name = entry.first.Scalar();
+        if (std::find(seen.begin(), seen.end(), name) != seen.end())
+          fail(entry.first, join(key, name), "given twice in the same mapping (only one value can hold)");
+        seen.push_back(name);
+        refuse_repeated_keys(entry.second, join(key, name));
+      }
+    }
   }
 
   static std::string join(const std::string& parent, const std::string& key) {

@@ -85,6 +85,8 @@ int run(Arguments raw) {
   campaign::MpiSession mpi;
   if (mpi.worker()) return mpi.serve(threads);  // ranks > 0 run simulations until rank 0 is done
 
+  if (!args.positional().empty() && args.flag("full"))
+    throw cli::UsageError("run: --full chooses the embedded paper-scale campaign; with a campaign file the file sets the scale");
   const auto store_file = out / "runs.sqlite";
   if (std::filesystem::exists(store_file) && !args.flag("resume"))
     fmt::print(stderr, "{} exists: its finished runs are reused (use --resume to say so and silence this)\n", store_file.string());

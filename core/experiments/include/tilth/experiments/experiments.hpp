@@ -84,11 +84,16 @@ struct ExperimentDefinition {
   std::vector<ParameterSpec> (*parameters)();
   void (*derive)(ResolvedParameters& parameters);
   ExperimentResult (*run)(const ResolvedParameters& parameters, std::uint64_t seed, const RunOptions& options);
+  // Every observable a run can report (a run reports those it could measure), with its unit.
+  std::vector<ObservableSpec> (*observables)();
 };
 
 [[nodiscard]] const std::vector<ExperimentDefinition>& experiment_definitions();
 // Throws tilth::Error listing the experiments when `name` is none of them.
 [[nodiscard]] const ExperimentDefinition& experiment_definition(const std::string& name);
+// The observable `name` of `experiment`; throws tilth::Error listing the experiment's
+// observables when it reports no such one.
+[[nodiscard]] ObservableSpec observable_spec(const std::string& experiment, const std::string& name);
 
 // The complete, checked parameter set: defaults filled in, derived values computed, every key
 // validated. Throws ParameterError naming the key and its valid range.

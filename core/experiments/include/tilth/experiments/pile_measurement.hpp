@@ -201,6 +201,12 @@ struct Observable {
   std::string unit;  // "deg", "m", "1/m", "kg/m^3", "1"
 };
 
+// An observable an experiment can report: its name and unit, as its runs write them.
+struct ObservableSpec {
+  std::string name;
+  std::string unit;
+};
+
 struct PileMeasurement {
   ProfileMeasurement profile;
   std::optional<SectorMeasurement> sectors;  // simulated piles
@@ -226,6 +232,8 @@ struct PileMeasurement {
 
   // The observables with a finite value, named and united as in the observable file format.
   [[nodiscard]] std::vector<Observable> observables() const;
+  // Every observable observables() can give.
+  [[nodiscard]] static std::vector<ObservableSpec> observable_specs();
 };
 
 // Combines the parts into the observables (the photo path passes only a profile).
