@@ -288,6 +288,55 @@ TEST_SUITE("campaign") {
     CHECK_MESSAGE(too_short.err.find("steepest ascent: step 2 failed, which leaves 1 step(s) before it") != std::string::npos, too_short.err);
   }
 
+  TEST_CASE("a saturated screening (no residual degrees of freedom) carries the largest effects on") {
+    // Eleven factors in twelve runs and no centre points: no p-value exists, so the factors
+    // are ranked by effect size instead (t is undefined for every one).
+    const std::string eleven =
+        "  - {symbol: C, parameter: soil_rolling_friction, low: 0.02, high: 0.3}\n"
+        "  - {symbol: E, parameter: steel_friction, low: 0.3, high: 0.9}\n"
+        "  - {symbol: G, parameter: surface_energy, low: 0.2, high: 2.0}\n"
+        "  - {symbol: A, parameter: soil_restitution, low: 0.2, high: 0.8}\n"
+        "  - {symbol: B, parameter: soil_friction, low: 0.3, high: 0.9}\n"
+        "  - {symbol: D, parameter: steel_restitution, low: 0.2, high: 0.8}\n"
+        "  - {symbol: F, parameter: steel_rolling_friction, low: 0.1, high: 0.3}\n"
+        "  - {symbol: H, parameter: soil_density, low: 2000, high: 2600}\n"
+        "  - {symbol: J, parameter: soil_shear_modulus, low: 1e7, high: 2e7}\n"
+        "  - {symbol: K, parameter: soil_poisson_ratio, low: 0.3, high: 0.4}\n"
+        "  - {symbol: L, parameter: steel_poisson_ratio, low: 0.25, high: 0.35}\n"
+        "screening: {runs: 12, centre_points: 0, max_factors: 3}";
+    const fs::path file = variant("saturated",
+                                  "  - {symbol: C, parameter: soil_rolling_friction, low: 0.02, high: 0.3}\n"
+                                  "  - {symbol: E, parameter: steel_friction, low: 0.3, high: 0.9}\n"
+                                  "  - {symbol: G, parameter: surface_energy, low: 0.2, high: 2.0}\n"
+                                  "screening: {runs: 12, centre_points: 2, max_factors: 3}",
+                                  eleven);
+    const fs::path out = work / "saturated";
+    fs::remove_all(out);
+    const Result r = calibrate({"run", file.string(), "--out", out.string(), "--stop-after", "screening", "--quiet"}, work / "saturated.log");
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    const std::string md = read_text_file(out / "report.md");
+    CHECK_MESSAGE(md.find("no residual degrees of freedom to test the effects") != std::string::npos, md);
+    // The effects from the design table: mean response at the high level minus at the low.
+    const auto table = tilth::calibration::read_csv(out / "tables" / "screening.csv");
+    const auto y = table.numeric_column("repose_angle (deg)");
+    std::vector<std::pair<double, std::string>> effects;
+    for (const std::string symbol : {"C", "E", "G", "A", "B", "D", "F", "H", "J", "K", "L"}) {
+      const auto levels = table.numeric_column(symbol);
+      const double middle = 0.5 * (*std::min_element(levels.begin(), levels.end()) + *std::max_element(levels.begin(), levels.end()));
+      double high = 0.0, low = 0.0;
+      for (std::size_t i = 0; i < y.size(); ++i) (levels[i] > middle ? high : low) += y[i];
+      effects.emplace_back(std::abs(high - low), symbol);
+    }
+    std::sort(effects.rbegin(), effects.rend());
+    const auto carried_at = md.find("Factors carried on: ");
+    REQUIRE(carried_at != std::string::npos);
+    const std::string carried = md.substr(carried_at, md.find('\n', carried_at) - carried_at);
+    for (std::size_t k = 0; k < 3; ++k) {
+      CAPTURE(effects[k].second);
+      CHECK_MESSAGE(carried.find(" " + effects[k].second + " (") != std::string::npos, carried);
+    }
+  }
+
   TEST_CASE("bad inputs stop before any simulation, naming the file and key") {
     struct Case {
       const char* name;
@@ -347,6 +396,19 @@ TEST_SUITE("campaign") {
       CHECK_MESSAGE(r.err.find(c.expected_key + ":") != std::string::npos, r.err);
       CHECK_MESSAGE(r.err.find(c.expected_text) != std::string::npos, r.err);
       CHECK_FALSE(fs::exists(out / "runs.sqlite"));  // nothing was simulated or even queued
+    }
+    // The paper's tables are set beside a campaign's factor by factor: a campaign whose E is not
+    // the paper's E (a copy of the paper's file, edited) is refused with paper_data.
+    {
+      const fs::path file = variant("paper_data_with_other_factors", "{symbol: E, parameter: steel_friction, low: 0.3, high: 0.9}",
+                                    "{symbol: E, parameter: soil_friction, low: 0.3, high: 0.9}");
+      const fs::path paper_tables = (fs::path(TILTH_CAMPAIGN_TEST_DATA) / "../../../examples/calibration/data/paper").lexically_normal();
+      tilth::calibration::write_text_file(file, read_text_file(file) + "paper_data: " + paper_tables.string() + "\n");
+      const Result r = calibrate({"run", file.string(), "--out", (work / "bad" / "paper_data").string(), "--quiet"}, work / "paper_data.log");
+      CHECK(r.status == 1);
+      CHECK_MESSAGE(r.err.find("paper_data: the paper's tables are compared factor by factor, and factor E (soil_friction) is not one of the paper's") !=
+                        std::string::npos,
+                    r.err);
     }
     // --full names the embedded paper-scale campaign: beside a campaign file it would be ignored.
     const fs::path full_out = work / "bad" / "full_with_file";

@@ -276,6 +276,20 @@ Campaign load_campaign(const std::filesystem::path& path) {
     c.paper_data = std::filesystem::path(p).is_absolute() ? std::filesystem::path(p) : base / p;
     if (!std::filesystem::exists(*c.paper_data / "table7_steepest_ascent.csv"))
       r.fail(root["paper_data"], "paper_data", fmt::format("'{}' holds no table7_steepest_ascent.csv", c.paper_data->string()));
+    // The paper's tables are matched to the campaign's by factor symbol: a campaign of other
+    // factors (a copy of the paper's file, edited) would be set beside numbers of other ones.
+    const std::vector<std::pair<std::string, std::string>> paper_factors = {
+        {"A", "soil_restitution"}, {"B", "soil_friction"},          {"C", "soil_rolling_friction"}, {"D", "steel_restitution"},
+        {"E", "steel_friction"},   {"F", "steel_rolling_friction"}, {"G", "surface_energy"}};
+    for (const auto& f : c.factors)
+      if (std::find(paper_factors.begin(), paper_factors.end(), std::pair{f.symbol, f.parameter}) == paper_factors.end())
+        r.fail(root["paper_data"], "paper_data",
+               fmt::format("the paper's tables are compared factor by factor, and factor {} ({}) is not one of the paper's (A "
+                           "soil_restitution, B soil_friction, C soil_rolling_friction, D steel_restitution, E steel_friction, F "
+                           "steel_rolling_friction, G surface_energy); remove paper_data for a campaign of other factors",
+                           f.symbol, f.parameter));
+    if (c.target.experiment != "repose-funnel" || c.target.observable != "repose_angle")
+      r.fail(root["paper_data"], "paper_data", "the paper's tables are of the repose angle; remove paper_data for another target");
   }
   return c;
 }

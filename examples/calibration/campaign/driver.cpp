@@ -194,10 +194,15 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
     for (const auto& s : c.steepest_factors) moving.push_back(&c.factor(s));
     choice_rule = "chosen in the campaign file (screening.factors)";
   } else {
+    // By |t|; where the fit has no residual degrees of freedom (a saturated design without
+    // centre points) t is undefined, and |effect| ranks alike (a Plackett-Burman design
+    // estimates every effect with the same standard error).
+    const bool saturated =
+        std::any_of(all.begin(), all.end(), [&](const Factor* f) { return !std::isfinite(pb_fit.term(f->symbol).t_value()); });
     std::vector<std::pair<double, const Factor*>> ranked;
     for (const auto* f : all) {
       const auto& t = pb_fit.term(f->symbol);
-      ranked.emplace_back(std::abs(t.t_value()), f);
+      ranked.emplace_back(std::abs(saturated ? t.coef_coded : t.t_value()), f);
     }
     std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
     for (const auto& [t, f] : ranked)
@@ -205,11 +210,12 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
     choice_rule = fmt::format("significant at p < {} (at most {}), largest |t| first", c.screening_alpha, c.screening_max);
     // A response surface needs at least two factors (Box-Behnken three): fill up by effect size.
     const std::size_t wanted = std::min<std::size_t>(3, static_cast<std::size_t>(std::max(2, c.screening_max)));
-    if (moving.size() < wanted) {
+    if (saturated)
+      choice_rule = fmt::format("no residual degrees of freedom to test the effects (add centre points), so the {} largest effects", wanted);
+    else if (moving.size() < wanted)
       choice_rule += fmt::format("; only {} significant, so the next largest effects were added to make {}", moving.size(), wanted);
-      for (const auto& [t, f] : ranked)
-        if (moving.size() < wanted && std::find(moving.begin(), moving.end(), f) == moving.end()) moving.push_back(f);
-    }
+    for (const auto& [t, f] : ranked)
+      if (moving.size() < wanted && std::find(moving.begin(), moving.end(), f) == moving.end()) moving.push_back(f);
   }
   {
     std::string list;
