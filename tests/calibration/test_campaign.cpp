@@ -170,6 +170,12 @@ TEST_SUITE("campaign") {
                                 "3. Response surface", "4. Calibrated parameters", "5. Verification"})
       CHECK_MESSAGE(md.find(section) != std::string::npos, section);
     CHECK(fs::exists(dir / "report.html"));
+    // The paper measured a 24,000-sphere pile from 100 mm; the tiny campaign simulates another
+    // condition, and says so (once per differing condition).
+    CHECK_MESSAGE(md.find("Note: repose_angle of repose-funnel was measured at particles = 24000; the campaign simulates particles = 300") !=
+                      std::string::npos,
+                  md);
+    CHECK(md.find("measured at outlet_height = 0.1; the campaign simulates outlet_height = 0.06") != std::string::npos);
     // 14 screening + 3 path + 15 Box-Behnken + 2 verification runs, all done once.
     const auto runs = stored_runs(dir / "runs.sqlite");
     CHECK(runs.size() == 34);
@@ -366,6 +372,8 @@ TEST_SUITE("campaign") {
         {"measured_in_mm", "measurements: ../../../examples/calibration/campaigns/paper_measurements.yaml",
          "measurements: " + (fs::path(TILTH_CAMPAIGN_TEST_DATA) / "measurements_in_mm.yaml").string(), "verification[1].observable",
          "insertion_depth of rod-drop in 'mm', the simulation reports it in 'm'"},
+        {"whole_number_factor", "{symbol: E, parameter: steel_friction, low: 0.3, high: 0.9}",
+         "{symbol: E, parameter: particles, low: 200, high: 400}", "factors[1].parameter", "particles takes whole numbers"},
         {"symbol_not_a_name", "{symbol: C, parameter", "{symbol: C-1, parameter", "factors", "'C-1'"},
         {"alpha", "max_factors: 3}", "max_factors: 3, alpha: 7}", "screening.alpha", "0 < alpha < 1"},
         {"factor_unknown_to_verification", "{symbol: E, parameter: steel_friction, low: 0.3, high: 0.9}",

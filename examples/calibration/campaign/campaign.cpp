@@ -72,6 +72,28 @@ Campaign load_campaign(const std::filesystem::path& path) {
       r.fail(node, key, e.what());
     }
   };
+  // The measured record's conditions against the simulated experiment's parameters (the
+  // settings with the defaults); each difference noted once.
+  const auto compare_conditions = [&](const std::string& experiment, const std::string& observable) {
+    const ex::ResolvedParameters simulated = ex::resolve_parameters(experiment, parameter_set(c.settings_for(experiment)));
+    for (const auto& record : physical.records) {
+      if (record.experiment != experiment || record.find(observable) == nullptr) continue;
+      for (const auto& [key, measured_value] : record.conditions) {
+        if (!simulated.has_value(key)) continue;
+        const ex::Value& value = simulated.value(key);
+        const bool same = std::holds_alternative<double>(value) && std::holds_alternative<double>(measured_value)
+                              ? std::get<double>(value) == std::get<double>(measured_value)
+                              : ex::format_value(value) == ex::format_value(measured_value);
+        const std::string note = fmt::format("{} of {} was measured at {} = {}; the campaign simulates {} = {} (set it under settings.{} "
+                                             "to simulate the measured condition)",
+                                             observable, experiment, key, ex::format_value(measured_value), key, ex::format_value(value),
+                                             experiment);
+        if (!same && std::find(c.condition_notes.begin(), c.condition_notes.end(), note) == c.condition_notes.end())
+          c.condition_notes.push_back(note);
+      }
+      return;
+    }
+  };
   // An observable the experiment reports, measured in the unit the simulation reports it in.
   const auto check_observable = [&](const YAML::Node& node, const std::string& key, const std::string& experiment,
                                     const std::string& observable) {
@@ -87,6 +109,7 @@ Campaign load_campaign(const std::filesystem::path& path) {
       r.fail(node, key,
              fmt::format("the measurement file {} gives {} of {} in '{}', the simulation reports it in '{}': convert the measurement",
                          c.measurements.string(), observable, experiment, m->unit, spec.unit));
+    compare_conditions(experiment, observable);
     return m;
   };
 
@@ -148,6 +171,14 @@ Campaign load_campaign(const std::filesystem::path& path) {
         r.fail(f[level], key + "." + level, e.what());
       }
     }
+    // Centre points, path steps and design points fall between the levels: a whole-number
+    // parameter (a sphere count) would be refused at its first fractional run, hours in.
+    if (ex::resolve_parameters(c.target.experiment, parameter_set(c.settings_for(c.target.experiment))).spec(factor.parameter).kind ==
+        ex::ParameterKind::integer)
+      r.fail(f["parameter"], key + ".parameter",
+             fmt::format("{} takes whole numbers, and a campaign sets its factors between their levels (centre points, path "
+                         "steps, design points); calibrate a continuous parameter instead",
+                         factor.parameter));
     c.factors.push_back(factor);
   }
   // Symbols are the response models' term names (A, AB, A2): identifiers, checked now rather
