@@ -291,7 +291,7 @@ TEST_SUITE("campaign") {
     const Result too_short =
         calibrate({"run", tiny_campaign.string(), "--out", short_path.string(), "--resume", "--quiet"}, work / "steepest-too-short.log");
     CHECK(too_short.status == 1);
-    CHECK_MESSAGE(too_short.err.find("steepest ascent: step 2 failed, which leaves 1 step(s) before it") != std::string::npos, too_short.err);
+    CHECK_MESSAGE(too_short.err.find("steepest ascent: step 2 could not be measured, which leaves 1 step(s) before it") != std::string::npos, too_short.err);
   }
 
   TEST_CASE("a saturated screening (no residual degrees of freedom) carries the largest effects on") {
@@ -374,6 +374,8 @@ TEST_SUITE("campaign") {
          "insertion_depth of rod-drop in 'mm', the simulation reports it in 'm'"},
         {"whole_number_factor", "{symbol: E, parameter: steel_friction, low: 0.3, high: 0.9}",
          "{symbol: E, parameter: particles, low: 200, high: 400}", "factors[1].parameter", "particles takes whole numbers"},
+        {"recursive_alias", "description: tiny test campaign", "description: &d [*d]", "[0]", "nested more than 32 levels deep"},
+        {"key_not_a_value", "seed: 7", "seed: 7\n? [a, b]\n: 1", "", "a key must be a single value"},
         {"symbol_not_a_name", "{symbol: C, parameter", "{symbol: C-1, parameter", "factors", "'C-1'"},
         {"alpha", "max_factors: 3}", "max_factors: 3, alpha: 7}", "screening.alpha", "0 < alpha < 1"},
         {"factor_unknown_to_verification", "{symbol: E, parameter: steel_friction, low: 0.3, high: 0.9}",

@@ -39,6 +39,22 @@ execute_process(COMMAND ${PROGRAM} diagnose "${units_dir}/measured.yaml" --simul
 if(status EQUAL 0 OR NOT err MATCHES "the file gives it in 'mm', the simulator reports it in 'm'")
   message(FATAL_ERROR "a measurement in mm against a simulator in m was not refused (status ${status}):\n${out}${err}")
 endif()
+# A diagnosis suite with a key given twice is refused, naming it; the embedded DEM suite loads
+# (its settings are checked with each group's conditions, not alone): with the run store made
+# impossible to open (a folder in its place), the diagnosis stops there, past the suite.
+file(WRITE "${units_dir}/repeated.yaml" "name: repeated\nsettings:\n  rod-drop: {scale: 0.1, scale: 0.2}\ngroups:\n"
+                                        "  - experiment: rod-drop\n    observables: [insertion_depth]\n")
+execute_process(COMMAND ${PROGRAM} diagnose "${units_dir}/measured.yaml" --suite "${units_dir}/repeated.yaml" --out "${units_dir}/out2"
+                        --quiet RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(status EQUAL 0 OR NOT err MATCHES "repeated.yaml:3:[0-9]+: settings.rod-drop.scale: given twice")
+  message(FATAL_ERROR "a suite with a repeated key was not refused (status ${status}):\n${out}${err}")
+endif()
+file(MAKE_DIRECTORY "${units_dir}/embedded/runs.sqlite")
+execute_process(COMMAND ${PROGRAM} diagnose "${units_dir}/measured.yaml" --out "${units_dir}/embedded" --quiet
+                RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(status EQUAL 0 OR err MATCHES "diagnosis_dem_small.yaml" OR NOT err MATCHES "runs.sqlite")
+  message(FATAL_ERROR "the embedded DEM suite did not load (status ${status}):\n${out}${err}")
+endif()
 # --seed-noise scales the stand-in's run-to-run noise: recorded in twin.json with the noise of
 # one run, and used again by twin diagnose (the report names the simulator); refused where it
 # has no meaning.

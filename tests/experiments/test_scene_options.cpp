@@ -439,5 +439,12 @@ TEST_SUITE("experiments") {
     CHECK(layer_top == ex::base_top_height(parameters));
     CHECK(note_with(result, fmt::format("bed_packing_fraction: the bed between heights {:.4g} and", layer_top + 4.0 * mean_radius)) != "");
     CHECK(ex::base_top_height(resolve("rod-drop", ex::ParameterSet())) == 0.0);
+    // Glued spheres twice the soil's radius: the slab starts two soil diameters above their top,
+    // not above the plate (where it would reach into the layer's gaps).
+    const auto coarse = ex::ParameterSet(set).set("base_roughness_radius", 3e-3).set("bed_depth", 0.035);
+    const auto coarse_result = ex::run_experiment("rod-drop", coarse, 3, quiet());
+    INFO(file_text(coarse_result));
+    CHECK(ex::base_top_height(resolve("rod-drop", coarse)) == 6e-3);
+    CHECK(note_with(coarse_result, fmt::format("bed_packing_fraction: the bed between heights {:.4g} and", 6e-3 + 4.0 * 1.5e-3)) != "");
   }
 }

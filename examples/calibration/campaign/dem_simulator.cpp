@@ -72,7 +72,7 @@ DiagnosisSuite load_diagnosis_suite(const std::filesystem::path& file) {
   suite.file = file;
   suite.name = r.text(root, "", "name");
   suite.description = r.text_or(root, "", "description", "");
-  suite.settings = read_experiment_settings(r, root["settings"]);
+  suite.settings = read_experiment_settings(r, root["settings"], false);  // checked with each group's conditions below
   const YAML::Node groups = root["groups"];
   if (!groups || !groups.IsSequence() || groups.size() == 0) r.fail(groups ? groups : root, "groups", "must be a non-empty list");
   for (std::size_t g = 0; g < groups.size(); ++g) {

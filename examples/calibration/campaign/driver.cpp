@@ -198,8 +198,7 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
     // By |t|; where the fit has no residual degrees of freedom (a saturated design without
     // centre points) t is undefined, and |effect| ranks alike (a Plackett-Burman design
     // estimates every effect with the same standard error).
-    const bool saturated =
-        std::any_of(all.begin(), all.end(), [&](const Factor* f) { return !std::isfinite(pb_fit.term(f->symbol).t_value()); });
+    const bool saturated = !(pb_fit.residual.df > 0.0);
     std::vector<std::pair<double, const Factor*>> ranked;
     for (const auto* f : all) {
       const auto& t = pb_fit.term(f->symbol);
@@ -292,14 +291,14 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
   const std::size_t path_end = path_records.size();
   const bool path_cut = path_end < path_runs.size();
   if (path_cut && path_end < 2)
-    throw CampaignError(fmt::format("steepest ascent: step {} failed, which leaves {} step(s) before it; the response surface needs two "
-                                    "(recorded in {}; {}):\n  {}",
+    throw CampaignError(fmt::format("steepest ascent: step {} could not be measured, which leaves {} step(s) before it; the response "
+                                    "surface needs two (recorded in {}; {}):\n  {}",
                                     path_end + 1, path_end, runner.store_file().string(),
                                     path_end == 0 ? "the path's first point cannot be measured: see why below"
                                                   : "a smaller steepest.step keeps the path where the experiment can measure",
                                     path_break));
   if (path_cut && c.bbd_centre_step > static_cast<int>(path_end))
-    throw CampaignError(fmt::format("box_behnken.centre_step: {} asks for steepest step {}, but the path ends at step {} (step {} failed):\n  {}",
+    throw CampaignError(fmt::format("box_behnken.centre_step: {} asks for steepest step {}, but the path ends at step {} (step {} could not be measured):\n  {}",
                                     c.file.string(), c.bbd_centre_step, path_end, path_end + 1, path_break));
   path_actual.resize(path_end);
   requests.resize(path_end);

@@ -100,17 +100,22 @@ class Reader {
     fail(map[key], join(parent, key), "must be true or false");
   }
 
-  void refuse_repeated_keys(const YAML::Node& node, const std::string& key) const {
+  // Also refuses keys that are not single values, and nesting deeper than any input of ours
+  // (an alias inside its own anchor, `a: &x [*x]`, nests without end).
+  void refuse_repeated_keys(const YAML::Node& node, const std::string& key, int depth = 0) const {
+    constexpr int deepest = 32;
+    if (depth > deepest) fail(node, key, fmt::format("nested more than {} levels deep (an alias inside its own anchor?)", deepest));
     if (node.IsSequence()) {
-      for (std::size_t i = 0; i < node.size(); ++i) refuse_repeated_keys(node[i], fmt::format("{}[{}]", key, i));
+      for (std::size_t i = 0; i < node.size(); ++i) refuse_repeated_keys(node[i], fmt::format("{}[{}]", key, i), depth + 1);
     } else if (node.IsMap()) {
       std::vector<std::string> seen;
       for (const auto& entry : node) {
-        const auto name = entry.first.Scalar();
+        if (!entry.first.IsScalar()) fail(entry.first, key, "a key must be a single value");
+        const auto& name = entry.first.Scalar();
         if (std::find(seen.begin(), seen.end(), name) != seen.end())
           fail(entry.first, join(key, name), "given twice in the same mapping (only one value can hold)");
         seen.push_back(name);
-        refuse_repeated_keys(entry.second, join(key, name));
+        refuse_repeated_keys(entry.second, join(key, name), depth + 1);
       }
     }
   }
@@ -140,7 +145,11 @@ inline std::pair<double, double> valid_interval(const ex::ParameterSpec& spec) {
 
 // The `settings:` mapping of a campaign or suite: experiment name -> fixed parameters, each
 // experiment known and each set resolving (checked here, so errors name the file and line).
-inline std::vector<std::pair<std::string, Settings>> read_experiment_settings(const Reader& r, const YAML::Node& settings) {
+// `resolve_alone`: each experiment's settings must resolve by themselves (a campaign's, which
+// its runs take as they are); a diagnosis suite's are checked with each group's conditions
+// instead (max_time against the condition's particle count, say).
+inline std::vector<std::pair<std::string, Settings>> read_experiment_settings(const Reader& r, const YAML::Node& settings,
+                                                                              bool resolve_alone = true) {
   std::vector<std::pair<std::string, Settings>> all;
   if (!settings) return all;
   if (!settings.IsMap()) r.fail(settings, "settings", "must map experiment names to their parameters");
@@ -159,10 +168,12 @@ inline std::vector<std::pair<std::string, Settings>> read_experiment_settings(co
         s.emplace_back(kv.first.as<std::string>(), kv.second.as<std::string>());
       }
     }
-    try {
-      (void)ex::resolve_parameters(experiment, parameter_set(s));
-    } catch (const std::exception& e) {
-      r.fail(entry.second, "settings." + experiment, e.what());
+    if (resolve_alone) {
+      try {
+        (void)ex::resolve_parameters(experiment, parameter_set(s));
+      } catch (const std::exception& e) {
+        r.fail(entry.second, "settings." + experiment, e.what());
+      }
     }
     all.emplace_back(experiment, std::move(s));
   }

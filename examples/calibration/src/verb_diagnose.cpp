@@ -165,14 +165,14 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
       if (matches.size() > 1)
         throw InputError(fmt::format("{}: {} of {} matches {} observables of the simulator ({}, {}, ...); state its conditions", file.string(),
                                      o.name, record.experiment, matches.size(), matches[0]->label(), matches[1]->label()));
-      if (!matches[0]->unit.empty() && o.unit != matches[0]->unit)
-        throw InputError(fmt::format("{}: {}/{}: the file gives it in '{}', the simulator reports it in '{}': convert the measurement",
-                                     file.string(), record.experiment, o.name, o.unit, matches[0]->unit));
       dx::Measurement m{*matches[0], o.estimate.value, o.estimate.sd, std::max(1, o.estimate.n), o.estimate.lower_bound};
-      m.id.unit = o.unit;
       if (!only.empty() && std::find(only.begin(), only.end(), m.id.label()) == only.end() &&
           std::find(only.begin(), only.end(), m.id.observable) == only.end())
         continue;
+      if (!m.id.unit.empty() && o.unit != m.id.unit)
+        throw InputError(fmt::format("{}: {}/{}: the file gives it in '{}', the simulator reports it in '{}': convert the measurement",
+                                     file.string(), record.experiment, o.name, o.unit, m.id.unit));
+      m.id.unit = o.unit;
       if (!(m.sd > 0.0)) {
         for (const auto& [name, sd] : assumed_sd)
           if (name == m.id.observable || name == m.id.label()) {
