@@ -420,6 +420,19 @@ TEST_SUITE("campaign") {
                         std::string::npos,
                     r.err);
     }
+    // A stated target sd beside the measurement file's is said to be unused (on starting; here the
+    // run store, a folder in the way, stops the run right after).
+    {
+      const fs::path file = variant("stated_sd_unused", "target: {experiment: repose-funnel, observable: repose_angle, sd: 1.0}",
+                                    "target: {experiment: slope-friction, observable: sliding_angle, sd: 2.0}");
+      const fs::path blocked = work / "bad" / "stated_sd_unused";
+      fs::remove_all(blocked);
+      fs::create_directories(blocked / "runs.sqlite");
+      const Result r = calibrate({"run", file.string(), "--out", blocked.string()}, work / "stated_sd_unused.log");
+      CHECK(r.status == 1);
+      CHECK_MESSAGE(r.err.find("note: target.sd 2 of the campaign file is not used: the measurement file") != std::string::npos, r.err);
+      CHECK_MESSAGE(r.err.find("gives sd 1\n") != std::string::npos, r.err);
+    }
     // --full names the embedded paper-scale campaign: beside a campaign file it would be ignored.
     const fs::path full_out = work / "bad" / "full_with_file";
     const Result full = calibrate({"run", tiny_campaign.string(), "--full", "--out", full_out.string(), "--quiet"}, work / "full_with_file.log");

@@ -88,8 +88,8 @@ Campaign load_campaign(const std::filesystem::path& path) {
                                              "to simulate the measured condition)",
                                              observable, experiment, key, ex::format_value(measured_value), key, ex::format_value(value),
                                              experiment);
-        if (!same && std::find(c.condition_notes.begin(), c.condition_notes.end(), note) == c.condition_notes.end())
-          c.condition_notes.push_back(note);
+        if (!same && std::find(c.input_notes.begin(), c.input_notes.end(), note) == c.input_notes.end())
+          c.input_notes.push_back(note);
       }
       return;
     }
@@ -130,6 +130,9 @@ Campaign load_campaign(const std::filesystem::path& path) {
   if (std::isfinite(goal->estimate.sd)) {
     c.target.sd = goal->estimate.sd;
     c.target.sd_source = "measurement file";
+    if (target["sd"] && !target["sd"].IsNull())
+      c.input_notes.push_back(fmt::format("target.sd {} of the campaign file is not used: the measurement file {} gives sd {}",
+                                          r.number(target, "target", "sd"), c.measurements.string(), goal->estimate.sd));
   } else if (target["sd"] && !target["sd"].IsNull()) {
     c.target.sd = r.number(target, "target", "sd");
     c.target.sd_source = "campaign file (stated there, not measured)";

@@ -64,10 +64,11 @@ struct Campaign {
   Target target;
   std::vector<std::pair<std::string, Settings>> settings;  // per experiment
   std::vector<Factor> factors;
-  // Where the measurements' conditions (a record's `conditions:`) differ from the simulated
-  // experiments' (the campaign's settings and the defaults): said in the report, not refused,
-  // since a small-scale campaign against full-scale measurements is a deliberate choice.
-  std::vector<std::string> condition_notes;
+  // What the report and the start say about the inputs, not refused: where the measurements'
+  // conditions (a record's `conditions:`) differ from the simulated experiments' (the settings
+  // and the defaults; a small-scale campaign against full-scale measurements is a deliberate
+  // choice), or a stated target sd that the measurement file's replaces.
+  std::vector<std::string> input_notes;
 
   // Screening: Plackett-Burman with `screening_runs` runs, `screening_centre` centre
   // replicates (different seeds: real pure error), factors with p < `screening_alpha` go on,

@@ -132,7 +132,7 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
   report.paragraph(fmt::format("Target: {} of {} = {} {} (sd {}, {}), from {}.", target.observable, target.experiment,
                                num(target.value, 6), target.unit, num(target.sd), target.sd_source,
                                c.measurements.filename().string()));
-  for (const auto& note : c.condition_notes) report.paragraph("Note: " + note + ".");
+  for (const auto& note : c.input_notes) report.paragraph("Note: " + note + ".");
   {
     std::vector<std::vector<std::string>> rows;
     for (const auto& [experiment, settings] : c.settings) {

@@ -96,7 +96,7 @@ int run(Arguments raw) {
                                          : std::filesystem::path(args.positional()[0]);
   const campaign::Campaign c = campaign::load_campaign(file);  // every check before any simulation
   if (!args.flag("quiet"))
-    for (const auto& note : c.condition_notes) fmt::print(stderr, "note: {}\n", note);
+    for (const auto& note : c.input_notes) fmt::print(stderr, "note: {}\n", note);
 
   campaign::RunStore store(store_file, campaign::program_build());
   store.claim_campaign(c.name);
