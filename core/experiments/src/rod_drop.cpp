@@ -299,9 +299,11 @@ ExperimentResult run_rod(const ResolvedParameters& p, std::uint64_t seed, const 
     packing = measure_core_packing(centres, radii, Eigen::Vector2d(0.0, 0.0), 0.0, slab_radius, slab_low, slab_high,
                                    p.number("soil_density"), 8)
                   .solid_fraction;
-    result.notes.push_back(fmt::format("bed_packing_fraction: the bed between heights {:.4g} and {:.4g} m within {:.4g} m of the axis "
-                                       "(two mean diameters off the walls, the floor{} and the surface)",
-                                       slab_low, slab_high, slab_radius, base_top_height(p) > 0.0 ? "'s glued layer" : ""));
+    // Where the floor is rough, say where the slab starts (above the glued layer).
+    if (base_top_height(p) > 0.0)
+      result.notes.push_back(fmt::format("bed_packing_fraction: the bed between heights {:.4g} and {:.4g} m within {:.4g} m of the axis "
+                                         "(two mean diameters off the walls, the floor's glued layer and the surface)",
+                                         slab_low, slab_high, slab_radius));
   } else {
     result.notes.push_back("the bed is too small for a packing fraction away from its walls");
   }
