@@ -432,6 +432,13 @@ TEST_SUITE("campaign") {
       CHECK(r.status == 1);
       CHECK_MESSAGE(r.err.find("note: target.sd 2 of the campaign file is not used: the measurement file") != std::string::npos, r.err);
       CHECK_MESSAGE(r.err.find("gives sd 1\n") != std::string::npos, r.err);
+      // The rod drop without settings: its verification would run at the paper's scale; said.
+      const fs::path unset = variant("verification_unset", "  rod-drop: {scale: 0.1, particle_radius: 0.0025}\n", "");
+      const Result s = calibrate({"run", unset.string(), "--out", blocked.string()}, work / "verification_unset.log");
+      CHECK(s.status == 1);
+      CHECK_MESSAGE(s.err.find("note: verification[1]: rod-drop has no settings, so its verification runs at the experiment's defaults") !=
+                        std::string::npos,
+                    s.err);
     }
     // --full names the embedded paper-scale campaign: beside a campaign file it would be ignored.
     const fs::path full_out = work / "bad" / "full_with_file";

@@ -279,6 +279,12 @@ Campaign load_campaign(const std::filesystem::path& path) {
       } catch (const std::exception& e) {
         r.fail(v[i], key, e.what());
       }
+      const bool noted_before = std::any_of(c.verification.begin(), c.verification.end(),
+                                            [&](const Verification& earlier) { return earlier.experiment == check.experiment; });
+      if (c.settings_for(check.experiment).empty() && !noted_before)
+        c.input_notes.push_back(fmt::format("{}: {} has no settings, so its verification runs at the experiment's defaults (the "
+                                            "paper's scale: `tilth experiment {} --help`)",
+                                            key, check.experiment, check.experiment));
       // A verification run takes every factor at the optimum, so each must be a parameter of
       // this experiment too, valid over the factor's range.
       for (const auto& f : c.factors)
