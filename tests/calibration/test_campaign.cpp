@@ -145,6 +145,18 @@ void check_same_report(const fs::path& a, const fs::path& b) {
 
 // A campaign file from the tiny one with one line replaced, written next to the data so its
 // relative measurement path still resolves.
+// Eight factors beyond the tiny campaign's C, E and G (parameters of every experiment), for
+// campaigns of many factors.
+const std::string eight_more_factors =
+    "  - {symbol: A, parameter: soil_restitution, low: 0.2, high: 0.8}\n"
+    "  - {symbol: B, parameter: soil_friction, low: 0.3, high: 0.9}\n"
+    "  - {symbol: D, parameter: steel_restitution, low: 0.2, high: 0.8}\n"
+    "  - {symbol: F, parameter: steel_rolling_friction, low: 0.1, high: 0.3}\n"
+    "  - {symbol: H, parameter: soil_density, low: 2000, high: 2600}\n"
+    "  - {symbol: J, parameter: soil_shear_modulus, low: 1e7, high: 2e7}\n"
+    "  - {symbol: K, parameter: soil_poisson_ratio, low: 0.3, high: 0.4}\n"
+    "  - {symbol: L, parameter: steel_poisson_ratio, low: 0.25, high: 0.35}\n";
+
 fs::path variant(const std::string& name, const std::string& from, const std::string& to) {
   std::string text = read_text_file(tiny_campaign);
   const auto at = text.find(from);
@@ -297,19 +309,10 @@ TEST_SUITE("campaign") {
   TEST_CASE("a saturated screening (no residual degrees of freedom) carries the largest effects on") {
     // Eleven factors in twelve runs and no centre points: no p-value exists, so the factors
     // are ranked by effect size instead (t is undefined for every one).
-    const std::string eleven =
-        "  - {symbol: C, parameter: soil_rolling_friction, low: 0.02, high: 0.3}\n"
-        "  - {symbol: E, parameter: steel_friction, low: 0.3, high: 0.9}\n"
-        "  - {symbol: G, parameter: surface_energy, low: 0.2, high: 2.0}\n"
-        "  - {symbol: A, parameter: soil_restitution, low: 0.2, high: 0.8}\n"
-        "  - {symbol: B, parameter: soil_friction, low: 0.3, high: 0.9}\n"
-        "  - {symbol: D, parameter: steel_restitution, low: 0.2, high: 0.8}\n"
-        "  - {symbol: F, parameter: steel_rolling_friction, low: 0.1, high: 0.3}\n"
-        "  - {symbol: H, parameter: soil_density, low: 2000, high: 2600}\n"
-        "  - {symbol: J, parameter: soil_shear_modulus, low: 1e7, high: 2e7}\n"
-        "  - {symbol: K, parameter: soil_poisson_ratio, low: 0.3, high: 0.4}\n"
-        "  - {symbol: L, parameter: steel_poisson_ratio, low: 0.25, high: 0.35}\n"
-        "screening: {runs: 12, centre_points: 0, max_factors: 3}";
+    const std::string eleven = "  - {symbol: C, parameter: soil_rolling_friction, low: 0.02, high: 0.3}\n"
+                               "  - {symbol: E, parameter: steel_friction, low: 0.3, high: 0.9}\n"
+                               "  - {symbol: G, parameter: surface_energy, low: 0.2, high: 2.0}\n" +
+                               eight_more_factors + "screening: {runs: 12, centre_points: 0, max_factors: 3}";
     const fs::path file = variant("saturated",
                                   "  - {symbol: C, parameter: soil_rolling_friction, low: 0.02, high: 0.3}\n"
                                   "  - {symbol: E, parameter: steel_friction, low: 0.3, high: 0.9}\n"
@@ -382,16 +385,8 @@ TEST_SUITE("campaign") {
          "{symbol: E, parameter: funnel_half_angle, low: 25, high: 35}", "verification[1]", "factor E (funnel_half_angle) at 25"},
         {"too_many_factors_for_the_default_screening",
          "  - {symbol: G, parameter: surface_energy, low: 0.2, high: 2.0}\nscreening: {runs: 12, centre_points: 2",
-         "  - {symbol: G, parameter: surface_energy, low: 0.2, high: 2.0}\n"
-         "  - {symbol: A, parameter: soil_restitution, low: 0.2, high: 0.8}\n"
-         "  - {symbol: B, parameter: soil_friction, low: 0.3, high: 0.9}\n"
-         "  - {symbol: D, parameter: steel_restitution, low: 0.2, high: 0.8}\n"
-         "  - {symbol: F, parameter: steel_rolling_friction, low: 0.1, high: 0.3}\n"
-         "  - {symbol: H, parameter: soil_density, low: 2000, high: 2600}\n"
-         "  - {symbol: J, parameter: soil_shear_modulus, low: 1e7, high: 2e7}\n"
-         "  - {symbol: K, parameter: soil_poisson_ratio, low: 0.3, high: 0.4}\n"
-         "  - {symbol: L, parameter: steel_poisson_ratio, low: 0.25, high: 0.35}\n"
-         "  - {symbol: M, parameter: steel_density, low: 7000, high: 8000}\n"
+         "  - {symbol: G, parameter: surface_energy, low: 0.2, high: 2.0}\n" + eight_more_factors +
+             "  - {symbol: M, parameter: steel_density, low: 7000, high: 8000}\n"
          "screening: {centre_points: 2",
          "screening.runs", "room for 11 factors, and the campaign has 12 (set screening.runs: 20 or 24)"},
     };
