@@ -58,11 +58,15 @@ Campaign load_campaign(const std::filesystem::path& path) {
   } catch (const std::exception& e) {
     r.fail(root["measurements"], "measurements", e.what());
   }
-  const auto measured = [&](const std::string& experiment, const std::string& observable) -> const ex::Observable* {
+  // The first record of `experiment` that measures `observable`: its value and its conditions.
+  const auto measuring_record = [&](const std::string& experiment, const std::string& observable) -> const ex::ObservableRecord* {
     for (const auto& record : physical.records)
-      if (record.experiment == experiment)
-        if (const auto* o = record.find(observable)) return o;
+      if (record.experiment == experiment && record.find(observable) != nullptr) return &record;
     return nullptr;
+  };
+  // An experiment's parameters as the campaign simulates them (its settings with the defaults).
+  const auto resolve_settings = [&](const std::string& experiment) {
+    return ex::resolve_parameters(experiment, parameter_set(c.settings_for(experiment)));
   };
 
   const auto check_experiment = [&](const YAML::Node& node, const std::string& key, const std::string& name) {
@@ -74,24 +78,19 @@ Campaign load_campaign(const std::filesystem::path& path) {
   };
   // The measured record's conditions against the simulated experiment's parameters (the
   // settings with the defaults); each difference noted once.
-  const auto compare_conditions = [&](const std::string& experiment, const std::string& observable) {
-    const ex::ResolvedParameters simulated = ex::resolve_parameters(experiment, parameter_set(c.settings_for(experiment)));
-    for (const auto& record : physical.records) {
-      if (record.experiment != experiment || record.find(observable) == nullptr) continue;
-      for (const auto& [key, measured_value] : record.conditions) {
-        if (!simulated.has_value(key)) continue;
-        const ex::Value& value = simulated.value(key);
-        const bool same = std::holds_alternative<double>(value) && std::holds_alternative<double>(measured_value)
-                              ? std::get<double>(value) == std::get<double>(measured_value)
-                              : ex::format_value(value) == ex::format_value(measured_value);
-        const std::string note = fmt::format("{} of {} was measured at {} = {}; the campaign simulates {} = {} (set it under settings.{} "
-                                             "to simulate the measured condition)",
-                                             observable, experiment, key, ex::format_value(measured_value), key, ex::format_value(value),
-                                             experiment);
-        if (!same && std::find(c.input_notes.begin(), c.input_notes.end(), note) == c.input_notes.end())
-          c.input_notes.push_back(note);
-      }
-      return;
+  const auto compare_conditions = [&](const ex::ObservableRecord& record, const std::string& observable) {
+    const ex::ResolvedParameters simulated = resolve_settings(record.experiment);
+    for (const auto& [key, measured_value] : record.conditions) {
+      if (!simulated.has_value(key)) continue;
+      const ex::Value& value = simulated.value(key);
+      const bool same = std::holds_alternative<double>(value) && std::holds_alternative<double>(measured_value)
+                            ? std::get<double>(value) == std::get<double>(measured_value)
+                            : ex::format_value(value) == ex::format_value(measured_value);
+      const std::string note = fmt::format("{} of {} was measured at {} = {}; the campaign simulates {} = {} (set it under settings.{} "
+                                           "to simulate the measured condition)",
+                                           observable, record.experiment, key, ex::format_value(measured_value), key,
+                                           ex::format_value(value), record.experiment);
+      if (!same && std::find(c.input_notes.begin(), c.input_notes.end(), note) == c.input_notes.end()) c.input_notes.push_back(note);
     }
   };
   // An observable the experiment reports, measured in the unit the simulation reports it in.
@@ -103,13 +102,15 @@ Campaign load_campaign(const std::filesystem::path& path) {
     } catch (const std::exception& e) {
       r.fail(node, key, e.what());
     }
-    const ex::Observable* m = measured(experiment, observable);
-    if (!m) r.fail(node, key, fmt::format("the measurement file {} has no {} for {}", c.measurements.string(), observable, experiment));
+    const ex::ObservableRecord* record = measuring_record(experiment, observable);
+    if (!record)
+      r.fail(node, key, fmt::format("the measurement file {} has no {} for {}", c.measurements.string(), observable, experiment));
+    const ex::Observable* m = record->find(observable);
     if (m->unit != spec.unit)
       r.fail(node, key,
              fmt::format("the measurement file {} gives {} of {} in '{}', the simulation reports it in '{}': convert the measurement",
                          c.measurements.string(), observable, experiment, m->unit, spec.unit));
-    compare_conditions(experiment, observable);
+    compare_conditions(*record, observable);
     return m;
   };
 
@@ -166,18 +167,19 @@ Campaign load_campaign(const std::filesystem::path& path) {
     for (const auto& other : c.factors)
       if (other.symbol == factor.symbol || other.parameter == factor.parameter)
         r.fail(f, key, fmt::format("factor {} ({}) is listed twice", factor.symbol, factor.parameter));
+    ex::ParameterKind kind = ex::ParameterKind::number;
     for (const char* level : {"low", "high"}) {
       try {
         const auto resolved = resolve_with(c.target.experiment, factor.parameter, std::string(level) == "low" ? factor.low : factor.high);
         std::tie(factor.valid_min, factor.valid_max) = valid_interval(resolved.spec(factor.parameter));
+        kind = resolved.spec(factor.parameter).kind;
       } catch (const std::exception& e) {
         r.fail(f[level], key + "." + level, e.what());
       }
     }
     // Centre points, path steps and design points fall between the levels: a whole-number
     // parameter (a sphere count) would be refused at its first fractional run, hours in.
-    if (ex::resolve_parameters(c.target.experiment, parameter_set(c.settings_for(c.target.experiment))).spec(factor.parameter).kind ==
-        ex::ParameterKind::integer)
+    if (kind == ex::ParameterKind::integer)
       r.fail(f["parameter"], key + ".parameter",
              fmt::format("{} takes whole numbers, and a campaign sets its factors between their levels (centre points, path "
                          "steps, design points); calibrate a continuous parameter instead",
@@ -275,7 +277,7 @@ Campaign load_campaign(const std::filesystem::path& path) {
       check.experiment = r.text(v[i], key, "experiment");
       check_experiment(v[i]["experiment"], key + ".experiment", check.experiment);
       try {
-        (void)ex::resolve_parameters(check.experiment, parameter_set(c.settings_for(check.experiment)));
+        (void)resolve_settings(check.experiment);
       } catch (const std::exception& e) {
         r.fail(v[i], key, e.what());
       }
