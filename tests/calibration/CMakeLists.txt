@@ -8,12 +8,14 @@ endif()
 get_target_property(TILTH_PAPER_DATA_DIR tilth_calibration_stats TILTH_PAPER_DATA_DIR)
 
 file(GLOB TILTH_CALIBRATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-# The run store is also opened in-process (test_store.cpp), so its source is compiled in.
+# The run store and the runner are also used in-process (test_store.cpp, test_runner.cpp), so
+# their sources are compiled in.
 set(TILTH_CAMPAIGN_SOURCE_DIR ${PROJECT_SOURCE_DIR}/examples/calibration/campaign)
-add_executable(tilth_calibration_tests ${TILTH_CALIBRATION_TEST_SOURCES} ${TILTH_CAMPAIGN_SOURCE_DIR}/store.cpp)
+add_executable(tilth_calibration_tests ${TILTH_CALIBRATION_TEST_SOURCES} ${TILTH_CAMPAIGN_SOURCE_DIR}/store.cpp
+  ${TILTH_CAMPAIGN_SOURCE_DIR}/runner.cpp)
 target_include_directories(tilth_calibration_tests PRIVATE ${TILTH_CAMPAIGN_SOURCE_DIR})
-target_link_libraries(tilth_calibration_tests PRIVATE Tilth::calibration_stats doctest::doctest Eigen3::Eigen fmt::fmt
-  Boost::headers yaml-cpp)
+target_link_libraries(tilth_calibration_tests PRIVATE Tilth::calibration_stats Tilth::experiments doctest::doctest Eigen3::Eigen
+  fmt::fmt Boost::headers yaml-cpp)
 target_compile_definitions(tilth_calibration_tests PRIVATE
   TILTH_PAPER_DATA_DIR="${TILTH_PAPER_DATA_DIR}"
   TILTH_CALIBRATE_EXE="$<TARGET_FILE:tilth-calibrate>"
@@ -30,7 +32,7 @@ add_dependencies(tilth_calibration_tests tilth-calibrate)
 tilth_set_warnings(tilth_calibration_tests)
 
 # One ctest entry per doctest suite.
-foreach(suite designs models json_csv anova paper_pb paper_bbd steepest optimize plots cli gaussian_process store)
+foreach(suite designs models json_csv anova paper_pb paper_bbd steepest optimize plots cli gaussian_process store runner)
   add_test(NAME calibration.${suite} COMMAND tilth_calibration_tests --test-suite=${suite} --no-version)
   set_tests_properties(calibration.${suite} PROPERTIES LABELS calibration TIMEOUT 120)
 endforeach()

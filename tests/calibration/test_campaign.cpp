@@ -376,13 +376,32 @@ TEST_SUITE("campaign") {
          "measurements: " + (fs::path(TILTH_CAMPAIGN_TEST_DATA) / "measurements_in_mm.yaml").string(), "verification[1].observable",
          "insertion_depth of rod-drop in 'mm', the simulation reports it in 'm'"},
         {"whole_number_factor", "{symbol: E, parameter: steel_friction, low: 0.3, high: 0.9}",
-         "{symbol: E, parameter: particles, low: 200, high: 400}", "factors[1].parameter", "particles takes whole numbers"},
+         "{symbol: E, parameter: sectors, low: 6, high: 12}", "factors[1].parameter", "sectors takes whole numbers"},
         {"recursive_alias", "description: tiny test campaign", "description: &d [*d]", "[0]", "nested more than 32 levels deep"},
         {"key_not_a_value", "seed: 7", "seed: 7\n? [a, b]\n: 1", "", "a key must be a single value"},
         {"symbol_not_a_name", "{symbol: C, parameter", "{symbol: C-1, parameter", "factors", "'C-1'"},
         {"alpha", "max_factors: 3}", "max_factors: 3, alpha: 7}", "screening.alpha", "0 < alpha < 1"},
         {"factor_unknown_to_verification", "{symbol: E, parameter: steel_friction, low: 0.3, high: 0.9}",
          "{symbol: E, parameter: funnel_half_angle, low: 25, high: 35}", "verification[1]", "factor E (funnel_half_angle) at 25"},
+        {"unknown_parameter", "{symbol: E, parameter: steel_friction, low: 0.3, high: 0.9}",
+         "{symbol: E, parameter: steel_fricton, low: 0.3, high: 0.9}", "factors[1].parameter",
+         "repose-funnel has no parameter 'steel_fricton'"},
+        // A factor's value would silently replace the fixed setting in every run.
+        {"factor_also_fixed", "{symbol: E, parameter: steel_friction, low: 0.3, high: 0.9}",
+         "{symbol: E, parameter: particle_radius, low: 0.003, high: 0.004}", "factors[1].parameter",
+         "particle_radius is a factor and also fixed under settings.repose-funnel (particle_radius = 0.003)"},
+        // Each level valid alone, refused together by the experiment in a screening run.
+        {"screening_run_refused", "  - {symbol: G, parameter: surface_energy, low: 0.2, high: 2.0}\n",
+         "  - {symbol: G, parameter: surface_energy, low: 0.2, high: 2.0}\n"
+         "  - {symbol: H, parameter: fit_window_low, low: 0.1, high: 0.5}\n"
+         "  - {symbol: J, parameter: fit_window_high, low: 0.4, high: 0.9}\n",
+         "factors", "is refused by repose-funnel: repose-funnel: fit_window_low (0.5) must be below fit_window_high (0.4)"},
+        // The model's terms against the factors chosen by hand, not every factor.
+        {"model_term_not_carried", "max_factors: 3}\nsteepest: {runs: 3, step: 0.5}\nbox_behnken: {centre_points: 3}",
+         "max_factors: 3, factors: [C, G]}\nsteepest: {runs: 3, step: 0.5}\nbox_behnken: {centre_points: 3, model: 'terms:C,G,E'}",
+         "box_behnken.model", "(its factors are those of screening.factors)"},
+        {"measurements_a_folder", "measurements: ../../../examples/calibration/campaigns/paper_measurements.yaml",
+         "measurements: " + std::string(TILTH_CAMPAIGN_TEST_DATA), "measurements", "is a folder, not a measurement file"},
         {"too_many_factors_for_the_default_screening",
          "  - {symbol: G, parameter: surface_energy, low: 0.2, high: 2.0}\nscreening: {runs: 12, centre_points: 2",
          "  - {symbol: G, parameter: surface_energy, low: 0.2, high: 2.0}\n" + eight_more_factors +
@@ -434,6 +453,57 @@ TEST_SUITE("campaign") {
       CHECK_MESSAGE(s.err.find("note: verification[1]: rod-drop has no settings, so its verification runs at the experiment's defaults") !=
                         std::string::npos,
                     s.err);
+    }
+    // Several records of the target: the one measured at the simulated conditions is used, and
+    // said; a condition the experiment has no parameter for (misspelt) is said to be not compared;
+    // a target experiment without settings runs at the paper's scale: said.
+    {
+      const fs::path measurements = work / "inputs" / "two_funnel_records.yaml";
+      tilth::calibration::write_text_file(measurements, R"(source: physical
+records:
+  - experiment: repose-funnel
+    conditions: {particles: 24000, outlet_hieght: 0.10}
+    observables:
+      repose_angle: {value: 36.03, sd: 1.0, n: 5, unit: deg}
+  - experiment: repose-funnel
+    conditions: {particles: 300}
+    observables:
+      repose_angle: {value: 31.5, sd: 0.8, n: 5, unit: deg}
+  - experiment: rod-drop
+    observables:
+      insertion_depth: {value: 0.01931, sd: null, n: 8, unit: m}
+)");
+      const fs::path file = variant("two_records", "measurements: ../../../examples/calibration/campaigns/paper_measurements.yaml",
+                                    "measurements: " + measurements.string());
+      const fs::path blocked = work / "bad" / "stated_sd_unused";
+      const Result r = calibrate({"run", file.string(), "--out", blocked.string()}, work / "two_records.log");
+      CHECK(r.status == 1);
+      CHECK_MESSAGE(r.err.find("has 2 records of repose_angle of repose-funnel; the campaign uses the one at particles = 300 (measured at "
+                               "the simulated conditions)") != std::string::npos,
+                    r.err);
+      CHECK_MESSAGE(r.err.find("gives sd 0.8\n") != std::string::npos, r.err);
+      // The misspelt condition is in the record not chosen: not compared, and not said either.
+      CHECK(r.err.find("outlet_hieght") == std::string::npos);
+      const fs::path misspelt = variant("misspelt_condition", "measurements: ../../../examples/calibration/campaigns/paper_measurements.yaml",
+                                        "measurements: " + measurements.string());
+      std::string text = read_text_file(measurements);
+      text.replace(text.find("particles: 300"), 14, "particles: 300, outlet_hieght: 0.06");
+      tilth::calibration::write_text_file(measurements, text);
+      const Result m = calibrate({"run", misspelt.string(), "--out", blocked.string()}, work / "misspelt_condition.log");
+      CHECK(m.status == 1);
+      CHECK_MESSAGE(m.err.find("repose_angle of repose-funnel was measured at outlet_hieght = 0.06, which is not a parameter of "
+                               "repose-funnel, so that condition is not compared") != std::string::npos,
+                    m.err);
+      const fs::path unset = variant("target_unset",
+                                     "  repose-funnel: {particles: 300, particle_radius: 0.003, funnel_outlet_diameter: 0.04, "
+                                     "generation_rate: 30000, rest_speed: 0.05, max_time: 1.0, outlet_height: 0.06, "
+                                     "toe_exclusion_height: 0.002}\n",
+                                     "");
+      const Result u = calibrate({"run", unset.string(), "--out", blocked.string()}, work / "target_unset.log");
+      CHECK(u.status == 1);
+      CHECK_MESSAGE(u.err.find("note: target.experiment: repose-funnel has no settings, so the campaign simulates it at the "
+                               "experiment's defaults") != std::string::npos,
+                    u.err);
     }
     // --full names the embedded paper-scale campaign: beside a campaign file it would be ignored.
     const fs::path full_out = work / "bad" / "full_with_file";

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "embedded_campaigns.hpp"
+#include "tilth_calibrate/csv.hpp"
 #include "tilth_calibrate/design.hpp"
 #include "tilth_calibrate/model.hpp"
 #include "yaml_reader.hpp"
@@ -52,21 +53,55 @@ Campaign load_campaign(const std::filesystem::path& path) {
   c.measurements = std::filesystem::path(measurements).is_absolute() ? std::filesystem::path(measurements) : base / measurements;
   if (!std::filesystem::exists(c.measurements))
     r.fail(root["measurements"], "measurements", fmt::format("measurement file '{}' not found", c.measurements.string()));
+  if (std::filesystem::is_directory(c.measurements))
+    r.fail(root["measurements"], "measurements", fmt::format("'{}' is a folder, not a measurement file", c.measurements.string()));
   ex::ObservableFile physical;
   try {
     physical = ex::read_observable_file(c.measurements);
   } catch (const std::exception& e) {
     r.fail(root["measurements"], "measurements", e.what());
   }
-  // The first record of `experiment` that measures `observable`: its value and its conditions.
-  const auto measuring_record = [&](const std::string& experiment, const std::string& observable) -> const ex::ObservableRecord* {
-    for (const auto& record : physical.records)
-      if (record.experiment == experiment && record.find(observable) != nullptr) return &record;
-    return nullptr;
-  };
   // An experiment's parameters as the campaign simulates them (its settings with the defaults).
   const auto resolve_settings = [&](const std::string& experiment) {
     return ex::resolve_parameters(experiment, parameter_set(c.settings_for(experiment)));
+  };
+  const auto note_once = [&](const std::string& note) {
+    if (std::find(c.input_notes.begin(), c.input_notes.end(), note) == c.input_notes.end()) c.input_notes.push_back(note);
+  };
+  // A measured condition against the simulated value of its key: true when they differ.
+  const auto differs = [](const ex::Value& simulated, const ex::Value& measured_value) {
+    return std::holds_alternative<double>(simulated) && std::holds_alternative<double>(measured_value)
+               ? std::get<double>(simulated) != std::get<double>(measured_value)
+               : ex::format_value(simulated) != ex::format_value(measured_value);
+  };
+  const auto conditions_match = [&](const ex::ObservableRecord& record, const ex::ResolvedParameters& simulated) {
+    return std::none_of(record.conditions.begin(), record.conditions.end(), [&](const auto& condition) {
+      return simulated.has_value(condition.first) && differs(simulated.value(condition.first), condition.second);
+    });
+  };
+  // The record of `experiment` that measures `observable` and that the campaign compares with:
+  // of several, the first measured at the conditions the campaign simulates, else the first with
+  // a value (not only a bound), else the first; the choice is noted.
+  const auto measuring_record = [&](const std::string& experiment, const std::string& observable) -> const ex::ObservableRecord* {
+    std::vector<const ex::ObservableRecord*> found;
+    for (const auto& record : physical.records)
+      if (record.experiment == experiment && record.find(observable) != nullptr) found.push_back(&record);
+    if (found.size() <= 1) return found.empty() ? nullptr : found.front();
+    const ex::ResolvedParameters simulated = resolve_settings(experiment);
+    const auto valued = [&](const ex::ObservableRecord* record) { return !record->find(observable)->estimate.lower_bound; };
+    const ex::ObservableRecord* chosen = nullptr;
+    std::string why;
+    for (const auto* record : found)
+      if (!chosen && valued(record) && conditions_match(*record, simulated)) chosen = record, why = "measured at the simulated conditions";
+    for (const auto* record : found)
+      if (!chosen && valued(record)) chosen = record, why = "none was measured at the simulated conditions: the first with a value";
+    if (!chosen) chosen = found.front(), why = "the first";
+    std::string at;
+    for (const auto& [key, value] : chosen->conditions) at += fmt::format("{}{} = {}", at.empty() ? "" : ", ", key, ex::format_value(value));
+    note_once(fmt::format("the measurement file {} has {} records of {} of {}; the campaign uses the one {}({})",
+                                        c.measurements.string(), found.size(), observable, experiment,
+                                        at.empty() ? "without conditions " : "at " + at + " ", why));
+    return chosen;
   };
 
   const auto check_experiment = [&](const YAML::Node& node, const std::string& key, const std::string& name) {
@@ -77,20 +112,27 @@ Campaign load_campaign(const std::filesystem::path& path) {
     }
   };
   // The measured record's conditions against the simulated experiment's parameters (the
-  // settings with the defaults); each difference noted once.
+  // settings with the defaults); each difference noted once, and each condition the experiment
+  // has no parameter for (not compared: a misspelt key, or a condition the simulation lacks).
   const auto compare_conditions = [&](const ex::ObservableRecord& record, const std::string& observable) {
     const ex::ResolvedParameters simulated = resolve_settings(record.experiment);
+    const auto& specs = simulated.specs();
     for (const auto& [key, measured_value] : record.conditions) {
+      const std::string& name = key;  // clang before 16 cannot capture a structured binding
+      if (std::none_of(specs.begin(), specs.end(), [&](const ex::ParameterSpec& spec) { return spec.key == name; })) {
+        note_once(fmt::format("{} of {} was measured at {} = {}, which is not a parameter of {}, so that condition is not compared "
+                              "(`tilth experiment {} --help` lists its parameters)",
+                              observable, record.experiment, key, ex::format_value(measured_value), record.experiment,
+                              record.experiment));
+        continue;
+      }
       if (!simulated.has_value(key)) continue;
       const ex::Value& value = simulated.value(key);
-      const bool same = std::holds_alternative<double>(value) && std::holds_alternative<double>(measured_value)
-                            ? std::get<double>(value) == std::get<double>(measured_value)
-                            : ex::format_value(value) == ex::format_value(measured_value);
-      const std::string note = fmt::format("{} of {} was measured at {} = {}; the campaign simulates {} = {} (set it under settings.{} "
-                                           "to simulate the measured condition)",
-                                           observable, record.experiment, key, ex::format_value(measured_value), key,
-                                           ex::format_value(value), record.experiment);
-      if (!same && std::find(c.input_notes.begin(), c.input_notes.end(), note) == c.input_notes.end()) c.input_notes.push_back(note);
+      if (differs(value, measured_value))
+        note_once(fmt::format("{} of {} was measured at {} = {}; the campaign simulates {} = {} (set it under settings.{} "
+                              "to simulate the measured condition)",
+                              observable, record.experiment, key, ex::format_value(measured_value), key, ex::format_value(value),
+                              record.experiment));
     }
   };
   // An observable the experiment reports, measured in the unit the simulation reports it in.
@@ -128,6 +170,10 @@ Campaign load_campaign(const std::filesystem::path& path) {
                        c.target.observable));
   c.target.value = goal->estimate.value;
   c.target.unit = goal->unit;
+  if (c.settings_for(c.target.experiment).empty())
+    c.input_notes.push_back(fmt::format("target.experiment: {} has no settings, so the campaign simulates it at the experiment's "
+                                        "defaults (the paper's scale: `tilth experiment {} --help`)",
+                                        c.target.experiment, c.target.experiment));
   if (std::isfinite(goal->estimate.sd)) {
     c.target.sd = goal->estimate.sd;
     c.target.sd_source = "measurement file";
@@ -142,7 +188,12 @@ Campaign load_campaign(const std::filesystem::path& path) {
            fmt::format("the target {} of {} has no sd: the measurement file {} gives none, so state one here", c.target.observable,
                        c.target.experiment, c.measurements.string()));
   }
-  if (!(c.target.sd > 0.0)) r.fail(target, "target.sd", "must be > 0");
+  if (!(c.target.sd > 0.0))
+    r.fail(target, "target.sd",
+           c.target.sd_source == "measurement file"
+               ? fmt::format("the measurement file {} gives sd {} for {} of {}: a target needs an sd > 0", c.measurements.string(),
+                             c.target.sd, c.target.observable, c.target.experiment)
+               : std::string("must be > 0"));
 
   // Factors: parameters of the target experiment, screening levels inside the valid range.
   const YAML::Node factors = root["factors"];
@@ -164,6 +215,21 @@ Campaign load_campaign(const std::filesystem::path& path) {
     factor.low = r.number(f, key, "low");
     factor.high = r.number(f, key, "high");
     if (!(factor.low < factor.high)) r.fail(f, key, "low must be below high");
+    {
+      const ex::ResolvedParameters simulated = resolve_settings(c.target.experiment);
+      const auto& specs = simulated.specs();
+      if (std::none_of(specs.begin(), specs.end(), [&](const ex::ParameterSpec& spec) { return spec.key == factor.parameter; }))
+        r.fail(f["parameter"], key + ".parameter",
+               fmt::format("{} has no parameter '{}' (`tilth experiment {} --help` lists them)", c.target.experiment, factor.parameter,
+                           c.target.experiment));
+    }
+    // A factor's value replaces a fixed setting of the same key in every run, so both cannot hold.
+    for (const auto& [experiment, fixed] : c.settings)
+      for (const auto& [setting, value] : fixed)
+        if (setting == factor.parameter)
+          r.fail(f["parameter"], key + ".parameter",
+                 fmt::format("{} is a factor and also fixed under settings.{} ({} = {}): remove one of them", factor.parameter, experiment,
+                             setting, value));
     for (const auto& other : c.factors)
       if (other.symbol == factor.symbol || other.parameter == factor.parameter)
         r.fail(f, key, fmt::format("factor {} ({}) is listed twice", factor.symbol, factor.parameter));
@@ -235,6 +301,31 @@ Campaign load_campaign(const std::filesystem::path& path) {
       }
     }
   }
+  // Every screening run, checked now: factors valid one at a time can still be refused together
+  // by the experiment (a lump wider than half its plate), which would stop the campaign after
+  // the screening's other runs. The design is the one the screening runs (centre points too).
+  {
+    std::vector<FactorRange> ranges;
+    for (const auto& f : c.factors) ranges.push_back({f.symbol, f.low, f.high});
+    const Eigen::MatrixXd runs = coded_to_actual(plackett_burman(static_cast<int>(c.factors.size()), c.screening_runs, 1).coded, ranges);
+    for (Eigen::Index i = 0; i < runs.rows(); ++i) {
+      Settings s = c.settings_for(c.target.experiment);
+      std::string where;
+      for (std::size_t j = 0; j < c.factors.size(); ++j) {
+        const std::string value = format_level(runs(i, static_cast<Eigen::Index>(j)));  // as the run is given it
+        s.emplace_back(c.factors[j].parameter, value);
+        where += fmt::format("{}{} = {}", where.empty() ? "" : ", ", c.factors[j].symbol, value);
+      }
+      try {
+        (void)ex::resolve_parameters(c.target.experiment, parameter_set(s));
+      } catch (const std::exception& e) {
+        r.fail(factors, "factors",
+               fmt::format("the screening's run {} ({}) is refused by {}: {}; narrow the factors' ranges so that every "
+                           "combination of their levels is valid",
+                           i + 1, where, c.target.experiment, e.what()));
+      }
+    }
+  }
   if (const YAML::Node s = root["steepest"]) {
     r.only(s, "steepest", {"rule", "step", "runs", "start"});
     c.steepest_rule = r.text_or(s, "steepest", "rule", c.steepest_rule);
@@ -249,14 +340,18 @@ Campaign load_campaign(const std::filesystem::path& path) {
     r.only(s, "box_behnken", {"centre_points", "model", "reduce", "centre_step"});
     c.bbd_centre = r.integer_or(s, "box_behnken", "centre_points", c.bbd_centre, 2, 20);
     c.bbd_model = r.text_or(s, "box_behnken", "model", c.bbd_model);
-    // Its terms are checked against every factor: those carried on are known only after screening.
-    std::vector<std::string> symbols;
-    for (const auto& f : c.factors) symbols.push_back(f.symbol);
+    // Its terms are checked against the factors carried on where screening.factors names them,
+    // else against every factor (those carried on are known only after the screening).
+    std::vector<std::string> symbols = c.steepest_factors;
+    if (symbols.empty())
+      for (const auto& f : c.factors) symbols.push_back(f.symbol);
     std::vector<Term> terms;
     try {
       terms = model_terms(c.bbd_model, symbols);
     } catch (const std::exception& e) {
-      r.fail(s["model"], "box_behnken.model", e.what());
+      r.fail(s["model"], "box_behnken.model",
+             c.steepest_factors.empty() ? std::string(e.what())
+                                        : fmt::format("{} (its factors are those of screening.factors)", e.what()));
     }
     // Box-Behnken and face-centred designs set each factor at three levels: no power above two.
     for (const Term& term : terms)
@@ -281,7 +376,8 @@ Campaign load_campaign(const std::filesystem::path& path) {
       } catch (const std::exception& e) {
         r.fail(v[i], key, e.what());
       }
-      const bool noted_before = std::any_of(c.verification.begin(), c.verification.end(),
+      const bool noted_before = check.experiment == c.target.experiment ||
+                                std::any_of(c.verification.begin(), c.verification.end(),
                                             [&](const Verification& earlier) { return earlier.experiment == check.experiment; });
       if (c.settings_for(check.experiment).empty() && !noted_before)
         c.input_notes.push_back(fmt::format("{}: {} has no settings, so its verification runs at the experiment's defaults (the "

@@ -30,6 +30,14 @@ std::string num(double x, int digits = 4) {
   return fmt::format("{:.{}g}", x, digits);
 }
 
+// A relative error in per cent, or why there is none (a measured value of 0).
+std::string error_percent(double simulated, double measured) {
+  return measured == 0.0 ? "undefined (measured 0)" : num(relative_error_percent(simulated, measured), 4);
+}
+
+// The seed paper's name for a table or figure, for its own campaign (paper_data) only.
+std::string paper_label(const Campaign& c, const std::string& label) { return c.paper_data ? " (" + label + ")" : ""; }
+
 // A factor level as a run parameter: 10 significant digits, so a step of 0.15 stays 0.35.
 std::string level(double x) { return format_level(x); }
 
@@ -182,11 +190,11 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
     write_csv(out / "tables" / "screening.csv", header, rows);
     note_unfinished(report, pb_records, requests);
   }
-  report.heading(3, "ANOVA of the first-order model (Table 6)");
+  report.heading(3, "ANOVA of the first-order model" + paper_label(c, "Table 6"));
   anova_table(report, pb_fit);
   PlotOptions plot_options;
   plot_options.directory = out / "figures" / "screening";
-  add_figures(report, out, write_pareto_chart(pb_fit, plot_options), "Pareto chart of standardised effects (Figure 12)");
+  add_figures(report, out, write_pareto_chart(pb_fit, plot_options), "Pareto chart of standardised effects" + paper_label(c, "Figure 12"));
 
   // Which factors go on: by hand (screening.factors), else p < alpha, largest |t| first.
   std::vector<const Factor*> moving;
@@ -310,10 +318,10 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
     for (std::size_t p = 1; p < path_y.size(); ++p)
       if (std::abs(path_y[p] - target.value) < std::abs(path_y[best] - target.value)) best = p;
 
-  report.heading(2, "2. Steepest ascent (Table 7)");
-  report.paragraph(fmt::format("Path of steepest {} of the first-order model ({}, {} coded units per step, start {}); the other "
-                               "factors stay at their centre levels; values are clipped to each parameter's valid range.",
-                               ascent ? "ascent" : "descent", path.rule, c.steepest_step, c.steepest_start));
+  report.heading(2, "2. Steepest ascent" + paper_label(c, "Table 7"));
+  report.paragraph(fmt::format("Path of the first-order model ({}; start {}); the other factors stay at their centre levels; "
+                               "values are clipped to each parameter's valid range.",
+                               path.rule, c.steepest_start));
   {
     std::vector<std::string> header = {"Step"};
     for (const auto* f : moving) header.push_back(f->symbol);
@@ -323,7 +331,7 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
       std::vector<std::string> row = {std::to_string(p + 1) + (p == best ? " (best)" : "")};
       for (const auto j : so.moving) row.push_back(level(path_actual[p][j]));
       row.push_back(num(path_y[p], 5));
-      row.push_back(num(relative_error_percent(path_y[p], target.value), 4));
+      row.push_back(error_percent(path_y[p], target.value));
       rows.push_back(row);
     }
     report.table(header, rows);
@@ -389,7 +397,7 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
   else reduced.fit = fit_model(box, terms, bbd_actual, bbd_y, target.observable);
   const ModelFit& bbd_fit = reduced.fit;
 
-  report.heading(2, "3. Response surface (Table 8, Table 9)");
+  report.heading(2, "3. Response surface" + paper_label(c, "Table 8, Table 9"));
   report.paragraph(fmt::format("{} around steepest step {}; other factors held at that step's values.", bbd.description, best + 1));
   {
     std::vector<std::string> header = {"Run", "Seed"};
@@ -415,7 +423,7 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
   anova_table(report, bbd_fit);
   report.preformatted(format_coefficients(bbd_fit));
   plot_options.directory = out / "figures" / "response_surface";
-  add_figures(report, out, write_all_plots(bbd_fit, plot_options), "Box-Behnken model (Figure 13)");
+  add_figures(report, out, write_all_plots(bbd_fit, plot_options), "Response-surface model" + paper_label(c, "Figure 13"));
   if (finish("box-behnken")) return out / "report.md";
 
   // ---------------- 4. Optimisation to the target ----------------
@@ -429,8 +437,20 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
     const auto pos = std::find(so.moving.begin(), so.moving.end(), j);
     chosen.emplace_back(all[j], pos == so.moving.end() ? path_actual[best][j] : optimum.choice.actual[static_cast<std::size_t>(pos - so.moving.begin())]);
   }
-  report.heading(2, "4. Calibrated parameters (Eq. 13)");
+  report.heading(2, "4. Calibrated parameters" + paper_label(c, "Eq. 13"));
   report.paragraph(optimum.rule);
+  // Backward reduction can leave the intercept alone: within the box the response did not
+  // depend on the factors beyond the seeds' scatter, and any point "hits" the target equally.
+  const bool no_factor_term = bbd_fit.terms.size() <= 1;
+  if (no_factor_term) {
+    const std::string warning = fmt::format(
+        "Not calibrated: the response-surface model kept no factor term (backward reduction removed them all), so {} does not "
+        "depend measurably on the factors within the box, and the values below are a point of a flat surface, not a calibration. Widen "
+        "the box (steepest.step), add centre points or larger runs, or choose other factors",
+        target.observable);
+    report.paragraph("**" + warning + ".**");
+    display.message("warning: " + warning);
+  }
   {
     std::vector<std::vector<std::string>> rows;
     const auto paper = paper_table(c, "table7_steepest_ascent.csv");  // presence says: the paper's campaign
@@ -438,7 +458,9 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
                                                          {"B", 0.6},   {"D", 0.5},   {"F", 0.2}};
     for (const auto& [f, v] : chosen) {
       std::vector<std::string> row = {f->symbol, f->parameter, level(v),
-                                      std::find(so.moving.begin(), so.moving.end(), static_cast<std::size_t>(&*f - &c.factors[0])) != so.moving.end() ? "optimised" : "held"};
+                                      std::find(so.moving.begin(), so.moving.end(), static_cast<std::size_t>(&*f - &c.factors[0])) != so.moving.end()
+                                          ? (no_factor_term ? "not calibrated (no model term)" : "optimised")
+                                          : "held"};
       if (paper) row.push_back(paper_optimum.count(f->symbol) ? level(paper_optimum.at(f->symbol)) : "");
       rows.push_back(row);
     }
@@ -473,11 +495,11 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
       for (double x : values) ss += (x - mean) * (x - mean);
       const double sd = values.size() > 1 ? std::sqrt(ss / static_cast<double>(values.size() - 1)) : std::nan("");
       std::vector<std::string> row = {check.experiment, check.observable, num(check.measured, 5), num(mean, 5), num(sd, 3),
-                                      std::to_string(values.size()), num(relative_error_percent(mean, check.measured), 4), check.unit};
+                                      std::to_string(values.size()), error_percent(mean, check.measured), check.unit};
       if (check.has_paper_value) {
         any_paper = true;
         row.push_back(num(check.paper_value, 5));
-        row.push_back(num(relative_error_percent(check.paper_value, check.measured), 4));
+        row.push_back(error_percent(check.paper_value, check.measured));
       }
       rows.push_back(row);
     }

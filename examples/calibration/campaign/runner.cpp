@@ -301,7 +301,15 @@ std::vector<std::optional<ex::ObservableRecord>> Runner::run_collecting(const st
   for (std::size_t i = 0; i < requests.size(); ++i) {
     RunRequest& r = requests[i];
     r.stage = stage;
-    r.scene_hash = ex::scene_hash(ex::resolve_parameters(r.experiment, to_set(r.parameters)));
+    // A point the experiment refuses (two factors that are each valid alone but not together,
+    // a path that left the valid region) fails as a run does: it cannot be measured there, and
+    // the stage decides (the path ends; the other stages stop naming it after their other runs).
+    try {
+      r.scene_hash = ex::scene_hash(ex::resolve_parameters(r.experiment, to_set(r.parameters)));
+    } catch (const ex::ParameterError& e) {
+      failure(i, fmt::format("the experiment refuses these parameters: {}", e.what()));
+      continue;
+    }
     r.run_key = fmt::format("{}/{}", r.scene_hash, r.seed);
     const auto stored = store_.find(r.run_key);
     if (stored && stored->status == RunStatus::done) {
