@@ -10,6 +10,29 @@ configure_file("${SUITE}" "${WORK_DIR}/suite.yaml" COPYONLY)
 run_step(${PROGRAM} twin generate --simulator dem --suite "${WORK_DIR}/suite.yaml" --cases 1 --seed 5150 --noise-runs 4 --jobs 2 --out "${WORK_DIR}" --quiet)
 run_step(${PROGRAM} twin diagnose "${WORK_DIR}" --candidates base-roughness,stiffness --bootstrap 10 --jobs 2 --quiet)
 run_step(${PROGRAM} twin score "${WORK_DIR}")
+# The truth runs are sealed too: in their own store beside the answers, none in the store the
+# diagnosis opens.
+if(NOT EXISTS "${WORK_DIR}/sealed/runs.sqlite")
+  message(FATAL_ERROR "twin generate kept no sealed store of the truth runs")
+endif()
+find_program(SQLITE3 sqlite3)
+if(SQLITE3)
+  execute_process(COMMAND ${SQLITE3} "${WORK_DIR}/runs.sqlite" "select count(*) from runs where stage like 'twin:case-%'"
+                  OUTPUT_VARIABLE truths_visible OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(NOT truths_visible STREQUAL "0")
+    message(FATAL_ERROR "${truths_visible} truth runs in the store twin diagnose opens")
+  endif()
+endif()
+# The same draw again (as after a kill) reuses every run; another draw into the folder is refused.
+run_step(${PROGRAM} twin generate --simulator dem --suite "${WORK_DIR}/suite.yaml" --cases 1 --seed 5150 --noise-runs 4 --jobs 2 --out "${WORK_DIR}")
+if(NOT last_output MATCHES "runs: 0 simulated, [0-9]+ from the store [^\n]*runs.sqlite\)\nruns: 0 simulated")
+  message(FATAL_ERROR "the same draw again simulated:\n${last_output}")
+endif()
+execute_process(COMMAND ${PROGRAM} twin generate --simulator dem --suite "${WORK_DIR}/suite.yaml" --cases 1 --seed 5151 --out "${WORK_DIR}" --quiet
+                RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(status EQUAL 0 OR NOT err MATCHES "this folder holds another twin suite")
+  message(FATAL_ERROR "another draw into a used twin folder was not refused (status ${status}):\n${out}${err}")
+endif()
 # The twin's measurements carry the units the experiments report.
 file(READ "${WORK_DIR}/case-001/measurements.yaml" measured)
 if(NOT measured MATCHES "repose_angle: {[^}]*unit: deg" OR NOT measured MATCHES "pile_height: {[^}]*unit: m[,}]")

@@ -73,6 +73,10 @@ TEST_SUITE("diagnosis") {
     CHECK(d.verdict.kind == "no-effect-needed");
     CHECK(d.baseline.p_value > 0.01);
     CHECK(d.gap.before < 1.6);
+    // The point estimate inside its own bootstrap interval (replicates drawn around the truth's
+    // estimate, not around the noisy measurements).
+    CHECK(d.gap.before >= d.gap.before_low);
+    CHECK(d.gap.before <= d.gap.before_high);
     const auto parameters = simulator.calibration_parameters();
     // soil_restitution moves the stand-in's observables least and is poorly identified: only
     // the other three are held to the truth.
@@ -110,6 +114,8 @@ TEST_SUITE("diagnosis") {
       CHECK(d.verdict.ranking.front() == effect.name);
       CHECK(d.baseline.p_value < 0.01);  // the baseline alone cannot match
       CHECK(d.gap.after_high >= d.gap.after_low);
+      CHECK(d.gap.after >= d.gap.after_low);
+      CHECK(d.gap.after <= d.gap.after_high);
       // Base roughness shares the run-out and sliding-angle signature with steel friction (E),
       // which absorbs part of it: named, but its size and the held-out shrinkage are not held.
       if (effect.name == "base-roughness") continue;

@@ -39,6 +39,42 @@ execute_process(COMMAND ${PROGRAM} diagnose "${units_dir}/measured.yaml" --simul
 if(status EQUAL 0 OR NOT err MATCHES "the file gives it in 'mm', the simulator reports it in 'm'")
   message(FATAL_ERROR "a measurement in mm against a simulator in m was not refused (status ${status}):\n${out}${err}")
 endif()
+# Two records of one simulated observable are refused (they would count it twice); an sd given
+# with --sd is said in the report and the JSON; a candidate listed twice and a twin without
+# noise are refused.
+file(WRITE "${units_dir}/twice.yaml" "source: physical\nrecords:\n  - experiment: slope-friction\n    conditions: {tilt_rate: 0.5}\n"
+                                     "    observables:\n      sliding_angle: {value: 22, sd: 1, n: 1, unit: deg}\n"
+                                     "  - experiment: slope-friction\n    conditions: {tilt_rate: 5}\n"
+                                     "    observables:\n      sliding_angle: {value: 25, sd: 1, n: 1, unit: deg}\n")
+execute_process(COMMAND ${PROGRAM} diagnose "${units_dir}/twice.yaml" --simulator analytic --out "${units_dir}/twice" --quiet
+                RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(status EQUAL 0 OR NOT err MATCHES "slope-friction/sliding_angle is measured by two records")
+  message(FATAL_ERROR "two records of one observable were not refused (status ${status}):\n${out}${err}")
+endif()
+file(READ "${WORK_DIR}/case-003/measurements.yaml" case_measured)
+string(REGEX REPLACE "(repose_angle: {value: [-0-9.e+]+, )sd: [-0-9.e+]+" "\\1sd: null" no_sd "${case_measured}")
+file(WRITE "${units_dir}/no_sd.yaml" "${no_sd}")
+run_step(${PROGRAM} diagnose "${units_dir}/no_sd.yaml" --simulator analytic --out "${units_dir}/assumed" --sd repose_angle=0.7 --bootstrap 0
+         --no-confirm --quiet)
+file(READ "${units_dir}/assumed/report.md" assumed_report)
+file(READ "${units_dir}/assumed/diagnosis.json" assumed_json)
+if(NOT assumed_report MATCHES "Note: [^\n]*sd 0.7 deg is assumed \\(--sd\\)" OR NOT assumed_json MATCHES "input_notes"
+   OR NOT assumed_json MATCHES "is assumed \\(--sd\\)")
+  message(FATAL_ERROR "the sd given with --sd is not said in the report and the JSON")
+endif()
+if(NOT assumed_report MATCHES "not computed")
+  message(FATAL_ERROR "--bootstrap 0 reported intervals it did not compute")
+endif()
+execute_process(COMMAND ${PROGRAM} diagnose "${WORK_DIR}/case-003/measurements.yaml" --simulator analytic --out "${units_dir}/twice2"
+                        --candidates stiffness,stiffness --quiet RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(status EQUAL 0 OR NOT err MATCHES "'stiffness' is listed twice")
+  message(FATAL_ERROR "a candidate listed twice was not refused (status ${status}):\n${out}${err}")
+endif()
+execute_process(COMMAND ${PROGRAM} twin generate --simulator analytic --cases 1 --noise 0 --out "${units_dir}/no-noise" --quiet
+                RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(status EQUAL 0 OR NOT err MATCHES "--noise must be > 0")
+  message(FATAL_ERROR "a twin without measurement noise was not refused (status ${status}):\n${out}${err}")
+endif()
 # A diagnosis suite with a key given twice is refused, naming it; the embedded DEM suite loads
 # (its settings are checked with each group's conditions, not alone): with the run store made
 # impossible to open (a folder in its place), the diagnosis stops there, past the suite.

@@ -98,7 +98,13 @@ dx::DiagnosisOptions diagnosis_options(const cli::Arguments& args, const Simulat
   o.runs_per_dimension = args.integer("runs-per-dimension", session.suite.runs_per_dimension, 1, 1000);
   o.min_runs = args.integer("min-runs", session.suite.min_runs, 3, 100000);
   o.bootstrap = args.integer("bootstrap", 200, 0, 100000);
-  if (const auto list = args.value("candidates")) o.candidates = cli::split_list(*list);
+  if (const auto list = args.value("candidates")) {
+    o.candidates = cli::split_list(*list);
+    for (std::size_t i = 0; i < o.candidates.size(); ++i)
+      if (std::find(o.candidates.begin(), o.candidates.begin() + static_cast<std::ptrdiff_t>(i), o.candidates[i]) !=
+          o.candidates.begin() + static_cast<std::ptrdiff_t>(i))
+        throw cli::UsageError(fmt::format("--candidates: '{}' is listed twice", o.candidates[i]));
+  }
   if (!args.flag("quiet")) o.progress = [](const std::string& line) { fmt::print(stderr, "diagnose: {}\n", line); };
   return o;
 }
@@ -158,8 +164,18 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
       std::vector<const dx::ObservableId*> matches;
       for (const auto& id : ids)
         if (id.experiment == record.experiment && id.observable == o.name && conditions_match(record, id.condition)) matches.push_back(&id);
+      std::string measured_at;
+      for (const auto& [key, value] : record.conditions)
+        measured_at += fmt::format("{}{} = {}", measured_at.empty() ? "" : ", ", key, ex::format_value(value));
       if (matches.empty()) {
-        notes.push_back(fmt::format("{}: {} of {} is not an observable of the simulator: not used", file.string(), o.name, record.experiment));
+        std::string simulated;
+        for (const auto& id : ids)
+          if (id.experiment == record.experiment && id.observable == o.name) simulated += (simulated.empty() ? "" : ", ") + id.label();
+        notes.push_back(simulated.empty()
+                            ? fmt::format("{}: {} of {} is not an observable of the simulator: not used", file.string(), o.name, record.experiment)
+                            : fmt::format("{}: {} of {} measured at {} matches none of the simulator's conditions ({}): not used",
+                                          file.string(), o.name, record.experiment, measured_at.empty() ? "no stated conditions" : measured_at,
+                                          simulated));
         continue;
       }
       if (matches.size() > 1)
@@ -169,6 +185,24 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
       if (!only.empty() && std::find(only.begin(), only.end(), m.id.label()) == only.end() &&
           std::find(only.begin(), only.end(), m.id.observable) == only.end())
         continue;
+      // Two records of one simulated observable (measured at conditions the simulator does not
+      // tell apart) would count one observable twice.
+      for (const auto& earlier : measurements)
+        if (earlier.id.label() == m.id.label())
+          throw InputError(fmt::format("{}: {} is measured by two records (the second at {}); the simulator has one {}: keep one record, "
+                                       "or use a suite whose groups tell their conditions apart",
+                                       file.string(), m.id.label(), measured_at.empty() ? "no stated conditions" : measured_at, m.id.label()));
+      // Conditions the simulated group does not set are fixed by the simulator's settings: said,
+      // so that a measurement at another condition is not compared silently.
+      for (const auto& [key, value] : record.conditions) {
+        bool set_by_group = false;
+        for (const auto& item : cli::split_list(m.id.condition))
+          if (item.substr(0, item.find('=')) == key) set_by_group = true;
+        if (!set_by_group)
+          notes.push_back(fmt::format("{} was measured at {} = {}, which the simulator's {} does not set (its settings fix {}): check "
+                                      "that they agree",
+                                      m.id.label(), key, ex::format_value(value), m.id.label(), key));
+      }
       if (!m.id.unit.empty() && o.unit != m.id.unit)
         throw InputError(fmt::format("{}: {}/{}: the file gives it in '{}', the simulator reports it in '{}': convert the measurement",
                                      file.string(), record.experiment, o.name, o.unit, m.id.unit));
@@ -177,7 +211,8 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
         for (const auto& [name, sd] : assumed_sd)
           if (name == m.id.observable || name == m.id.label()) {
             m.sd = sd;
-            notes.push_back(fmt::format("{}: sd {} {} assumed (--sd)", m.id.label(), sd, o.unit));
+            notes.push_back(fmt::format("{}: the measurement file gives no sd; sd {} {} is assumed (--sd), not measured", m.id.label(), sd,
+                                        o.unit));
           }
         if (!(m.sd > 0.0))
           throw InputError(fmt::format("{}: {}/{}: no sd; the diagnosis needs one: give it with --sd {}=VALUE", file.string(), record.experiment,
@@ -270,12 +305,17 @@ struct TwinSetup {
   double seed_noise = 1.0;  // the stand-in's noise multiple, for analytic
 };
 
+json::Value read_json(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(fmt::format("{}: cannot read", file.string()));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return json::parse(text, file.string());
+}
+
 TwinSetup read_setup(const fs::path& directory) {
   const auto file = directory / "twin.json";
   if (!fs::exists(file)) throw InputError(fmt::format("{}: not a twin folder (no twin.json; make one with twin generate)", directory.string()));
-  std::ifstream in(file);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const json::Value root = json::parse(text, file.string());
+  const json::Value root = read_json(file);
   std::string suite = root.find("suite") ? root.at("suite").as_string("suite") : "";
   // A suite inside the twin folder is stored relative to it, so the folder can move (a clone).
   if (!suite.empty() && fs::path(suite).is_relative()) suite = (directory / suite).string();
@@ -297,17 +337,43 @@ int twin_generate(std::span<const std::string> raw) {
     return 0;
   }
   const fs::path out = args.required("out");
-  fs::create_directories(out);
-  const double seed_noise = seed_noise_option(args);
-  SimulatorSession session = open_simulator(args.value("simulator").value_or("dem"), args.value("suite"), out, args.integer("jobs", default_jobs(), 1, 4096),
-                                            args.flag("quiet"), seed_noise);
   dx::TwinOptions options;
   options.cases = args.integer("cases", 20, 1, 100000);
   options.seed = args.seed("seed", 1);
   options.noise_fraction = args.number("noise", 0.08);
+  // Without noise a measurement has no sd, and the diagnosis none to weigh it by.
+  if (!(options.noise_fraction > 0.0)) throw cli::UsageError("twin generate: --noise must be > 0 (a fraction of each observable's spread)");
   options.noise_reference_runs = args.integer("noise-runs", 16, 2, 100000);
   options.repeats = args.integer("repeats", 1, 1, 1000);
-  const auto cases = dx::generate_twins(*session.simulator, options);
+  const std::string simulator_kind = args.value("simulator").value_or("dem");
+  // A folder that holds another draw keeps its cases and diagnoses, which a later score would
+  // read against the new answers: refused (the same draw again, e.g. after a kill, goes on).
+  if (fs::exists(out / "twin.json")) {
+    const json::Value earlier = read_json(out / "twin.json");
+    // A key an older twin.json lacks had its default then (repeats came later).
+    const auto same = [&](const char* key, double value, double if_absent) {
+      const json::Value* x = earlier.find(key);
+      if (!x) return value == if_absent;
+      return x->kind() == json::Value::Kind::number && x->as_number(key) == value;
+    };
+    if (earlier.at("simulator").as_string("simulator") != simulator_kind || !same("cases", options.cases, 20) ||
+        !same("seed", static_cast<double>(options.seed), 1) || !same("noise_fraction", options.noise_fraction, 0.08) ||
+        !same("repeats", options.repeats, 1))
+      throw InputError(fmt::format("{}: this folder holds another twin suite (twin.json: another simulator, case count, seed, noise or "
+                                   "repeats); generate into a new folder (copy runs.sqlite there to reuse its simulations)",
+                                   out.string()));
+  }
+  fs::create_directories(out);
+  const double seed_noise = seed_noise_option(args);
+  SimulatorSession session = open_simulator(simulator_kind, args.value("suite"), out, args.integer("jobs", default_jobs(), 1, 4096),
+                                            args.flag("quiet"), seed_noise);
+  // DEM truths go to a run store of their own under sealed/, beside the answers: the folder's
+  // runs.sqlite, which twin diagnose opens, then holds design runs only.
+  std::optional<SimulatorSession> truths;
+  if (session.runner)
+    truths.emplace(open_simulator(simulator_kind, session.suite_file.string(), out / "sealed", args.integer("jobs", default_jobs(), 1, 4096),
+                                  args.flag("quiet"), seed_noise));
+  const auto cases = dx::generate_twins(*session.simulator, options, truths ? truths->simulator.get() : nullptr);
   const auto sd = dx::twin_measurement_sd(*session.simulator, options);
   json::Value answers = json::Value::array();
   for (const auto& c : cases) {
@@ -352,12 +418,14 @@ int twin_generate(std::span<const std::string> raw) {
   json::write_file(out / "twin.json", setup);
   fmt::print("wrote {} twin cases under {} (answers sealed in {})\n", cases.size(), out.string(), (out / "sealed" / "answers.json").string());
   print_run_counts(session);
+  if (truths) print_run_counts(*truths);
   return 0;
 }
 
 dx::Diagnosis run_diagnosis(dx::EmulatorSet& emulators, const std::vector<dx::Measurement>& measurements, const dx::DiagnosisOptions& options,
-                            bool confirm, const fs::path& out, std::uint64_t seed) {
+                            bool confirm, const fs::path& out, std::uint64_t seed, const std::vector<std::string>& input_notes) {
   dx::Diagnosis d = dx::diagnose(emulators, measurements, options);
+  d.input_notes = input_notes;
   if (confirm) dx::confirm(emulators, d, seed + 424242);
   if (!dx::confirmation_agrees(d))
     fmt::print("warning: not confirmed: a real run at the {}'s optimum gives G = {:.3g}, the emulators {:.3g} (report.md says more)\n",
@@ -404,7 +472,7 @@ int twin_diagnose(std::span<const std::string> raw) {
     std::vector<std::string> notes;
     const auto measurements = read_measurements(folder / "measurements.yaml", ids, {}, {}, notes);
     const auto t0 = std::chrono::steady_clock::now();
-    const auto d = run_diagnosis(emulators, measurements, options, !args.flag("no-confirm"), folder / "diagnosis", options.seed);
+    const auto d = run_diagnosis(emulators, measurements, options, !args.flag("no-confirm"), folder / "diagnosis", options.seed, notes);
     fmt::print("{}: {} ({:.1f} s)\n", folder.filename().string(), dx::verdict_label(d.verdict),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     if (args.flag("ablation")) {
@@ -414,19 +482,12 @@ int twin_diagnose(std::span<const std::string> raw) {
       if (repose.empty()) throw InputError(fmt::format("{}: no repose_angle measurement for the ablation", folder.string()));
       dx::DiagnosisOptions ablation = options;
       ablation.bootstrap = 0;
-      const auto a = run_diagnosis(emulators, repose, ablation, false, folder / "ablation", options.seed);
+      const auto a = run_diagnosis(emulators, repose, ablation, false, folder / "ablation", options.seed, notes);
       fmt::print("{}: repose angle alone: {}\n", folder.filename().string(), dx::verdict_label(a.verdict));
     }
   }
   print_run_counts(session);
   return 0;
-}
-
-json::Value read_json(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(fmt::format("{}: cannot read", file.string()));
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return json::parse(text, file.string());
 }
 
 int twin_score(std::span<const std::string> raw) {
@@ -472,7 +533,8 @@ int twin_score(std::span<const std::string> raw) {
     for (const double x : o.recovered) recovered += (recovered.empty() ? "" : " ") + fmt::format("{:.4g}", x);
     rows.push_back({case_name(answer.index), dx::truth_label(answer), fmt::format("{:.2f}", answer.magnitude), o.verdict, o.top1 ? "yes" : "no",
                     o.top2 ? "yes" : "no", fmt::format("{:.2f}", o.held_out_before), fmt::format("{:.2f}", o.held_out_after),
-                    fmt::format("{:.0f} %", 100 * o.shrinkage), truth_phi, recovered, o.ablation_verdict});
+                    std::isfinite(o.shrinkage) ? fmt::format("{:.0f} %", 100 * o.shrinkage) : std::string("-"), truth_phi, recovered,
+                    o.ablation_verdict});
   }
   const dx::TwinSummary s = dx::summarise(outcomes);
   fs::create_directories(out);
@@ -599,9 +661,13 @@ int diagnose(Arguments raw) {
   const auto measurements = read_measurements(args.positional()[0], session.simulator->observables(), assumed_sd, only, notes);
   for (const auto& n : notes) fmt::print(stderr, "diagnose: {}\n", n);
   if (measurements.empty()) throw InputError(fmt::format("{}: no measurement matches the simulator's observables", args.positional()[0]));
+  for (const auto& name : only)
+    if (std::none_of(measurements.begin(), measurements.end(),
+                     [&](const dx::Measurement& m) { return m.id.label() == name || m.id.observable == name; }))
+      throw cli::UsageError(fmt::format("--only: '{}' is none of the measured observables (names or labels)", name));
   const dx::DiagnosisOptions options = diagnosis_options(args, session);
   dx::EmulatorSet emulators(*session.simulator, options);
-  const auto d = run_diagnosis(emulators, measurements, options, !args.flag("no-confirm"), out, options.seed);
+  const auto d = run_diagnosis(emulators, measurements, options, !args.flag("no-confirm"), out, options.seed, notes);
   fmt::print("{}: {}\nreport: {}\n", dx::verdict_label(d.verdict), d.verdict.explanation, (out / "report.md").string());
   print_run_counts(session);
   return 0;

@@ -642,6 +642,8 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
     }
     if (problem.groups.size() > problem.experiments.size())
       for (std::size_t g = 0; g < problem.groups.size(); ++g) {
+        // An experiment of one group (no condition) is already its own subset.
+        if (std::find(problem.experiments.begin(), problem.experiments.end(), problem.groups[g]) != problem.experiments.end()) continue;
         std::vector<std::size_t> members;
         for (std::size_t i = 0; i < measurements.size(); ++i)
           if (problem.group_of[i] == g) members.push_back(i);
@@ -659,6 +661,17 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
         double worst = 0.0;
         for (const auto i : subsets[k].second) worst = std::max(worst, implausibility(static_cast<Eigen::Index>(i)));
         if (worst < options.implausibility_cutoff) ++inside[k];
+        smallest[k] = std::min(smallest[k], worst);
+      }
+    }
+    // The calibrated optimum too: a small region that fits can fall between the uniform samples
+    // (the share then reads 0 while the fit itself is not implausible). It counts towards the
+    // smallest implausibility only, not the share, which stays a uniform estimate.
+    {
+      const Evaluation e = evaluate(baseline, all, Eigen::Map<const Eigen::VectorXd>(d.baseline.unit_point.data(), dims));
+      for (std::size_t k = 0; k < subsets.size(); ++k) {
+        double worst = 0.0;
+        for (const auto i : subsets[k].second) worst = std::max(worst, std::abs(e.z(static_cast<Eigen::Index>(i))));
         smallest[k] = std::min(smallest[k], worst);
       }
     }
@@ -739,26 +752,40 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
     score.held_out_gain = d.baseline.held_out_gap - score.fit.held_out_gap;
     d.candidates.push_back(std::move(score));
   }
+  // A held-out gap that grows by more than held_out_veto over the reference model's vetoes the
+  // in-sample evidence (NaN: one group only, nothing held out, no veto).
+  const auto held_out_vetoed = [&](double gap, double reference_gap) { return gap - reference_gap > options.held_out_veto; };
+  const auto vetoed = [&](const CandidateScore& c) { return held_out_vetoed(c.fit.held_out_gap, d.baseline.held_out_gap); };
+  // Ranked by Delta BIC, the vetoed after the others: a vetoed candidate is no answer, and the
+  // next one is judged on its own evidence rather than hidden behind it.
   std::stable_sort(d.candidates.begin(), d.candidates.end(), [](const auto& a, const auto& b) { return a.delta_bic > b.delta_bic; });
+  std::stable_partition(d.candidates.begin(), d.candidates.end(), [&](const CandidateScore& c) { return !vetoed(c); });
 
   // Decide (thresholds in DiagnosisOptions, fixed before validation).
   Verdict& v = d.verdict;
   d.chosen = d.baseline;
   const CandidateScore* best = d.candidates.empty() ? nullptr : &d.candidates.front();
-  // A held-out gap that grows by more than held_out_veto over the reference model's vetoes the
-  // in-sample evidence (NaN: one group only, nothing held out, no veto).
-  const auto held_out_vetoed = [&](double gap, double reference_gap) { return gap - reference_gap > options.held_out_veto; };
-  const bool strong = best && best->delta_bic >= options.evidence_bic && !held_out_vetoed(best->fit.held_out_gap, d.baseline.held_out_gap);
+  const bool strong = best && best->delta_bic >= options.evidence_bic && !vetoed(*best);
+  // What a verdict without an effect says of the strongest candidates it set aside.
+  std::string set_aside;
+  if (best) set_aside = fmt::format(" (best: {}, Delta BIC {:.1f})", best->model.name(), best->delta_bic);
+  for (const auto& c : d.candidates)
+    if (vetoed(c) && c.delta_bic >= options.evidence_bic) {
+      set_aside += fmt::format("; {} (Delta BIC {:.1f}) is set aside: its held-out gap grows by {:.3g}, more than {}", c.model.name(),
+                               c.delta_bic, c.fit.held_out_gap - d.baseline.held_out_gap, options.held_out_veto);
+      break;
+    }
   if (!strong) {
     if (d.baseline.p_value >= options.adequate_p) {
       v.kind = "no-effect-needed";
       v.explanation = fmt::format("the calibrated baseline fits within noise (chi^2 = {:.2f} on {} observables, p = {:.3g}); no candidate "
-                                  "improves BIC by {} or more",
-                                  d.baseline.chi_square, d.baseline.observables, d.baseline.p_value, options.evidence_bic);
+                                  "improves BIC by {} or more without a worse held-out gap{}",
+                                  d.baseline.chi_square, d.baseline.observables, d.baseline.p_value, options.evidence_bic, set_aside);
     } else {
       v.kind = "none-of-the-candidates";
-      v.explanation = fmt::format("the baseline misses (p = {:.3g}) and no candidate improves BIC by {} or more{}", d.baseline.p_value,
-                                  options.evidence_bic, best ? fmt::format(" (best: {}, Delta BIC {:.1f})", best->model.name(), best->delta_bic) : "");
+      v.explanation = fmt::format("the baseline misses (p = {:.3g}) and no candidate improves BIC by {} or more without a worse held-out "
+                                  "gap{}",
+                                  d.baseline.p_value, options.evidence_bic, set_aside);
     }
   } else {
     Fit chosen = best->fit;
@@ -827,7 +854,8 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
       chosen = best->fit;
       settled = true;
     }
-    if (!settled && second && second->model.effects.size() == 1 && second->delta_bic >= best->delta_bic - options.ambiguity_bic) {
+    if (!settled && second && second->model.effects.size() == 1 && !vetoed(*second) &&
+        second->delta_bic >= best->delta_bic - options.ambiguity_bic) {
       v.kind = "not-identifiable";
       v.effects = {best->model.name(), second->model.name()};
       v.explanation = fmt::format("{} and {} explain the gap equally well (Delta BIC {:.1f} and {:.1f})", best->model.name(),
@@ -860,13 +888,14 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
     d.chosen = chosen;
   }
   std::stable_sort(d.candidates.begin(), d.candidates.end(), [](const auto& a, const auto& b) { return a.delta_bic > b.delta_bic; });
+  std::stable_partition(d.candidates.begin(), d.candidates.end(), [&](const CandidateScore& c) { return !vetoed(c); });
   // The ranking: named answer first, then candidates by Delta BIC with "none" where the
-  // evidence threshold falls.
+  // evidence threshold falls (the vetoed after it).
   if (v.kind == "two-effects") v.ranking.push_back(ModelSpec{v.effects}.name());
   bool none_placed = false;
   for (const auto& c : d.candidates) {
     if (c.model.effects.size() != 1) continue;
-    if (!none_placed && c.delta_bic < options.evidence_bic) {
+    if (!none_placed && (c.delta_bic < options.evidence_bic || vetoed(c))) {
       v.ranking.emplace_back("none");
       none_placed = true;
     }
@@ -901,17 +930,32 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
   g.after = d.chosen.gap;
   g.held_out_before = d.baseline.held_out_gap;
   g.held_out_after = d.chosen.held_out_gap;
-  g.shrinkage = g.held_out_before > 0.0 ? 1.0 - g.held_out_after / g.held_out_before : 0.0;
+  g.shrinkage = g.held_out_before > 0.0 ? 1.0 - g.held_out_after / g.held_out_before : not_a_number;
   if (options.bootstrap > 0) {
     progress(fmt::format("bootstrap: {} replicates", options.bootstrap));
     SeededRandom random(seed + 99);
     std::vector<double> before, after, shrink;
     const ModelEmulator& chosen_emulator = emulators.get(d.chosen.model);
+    // Replicates are drawn around the truth's best estimate, not around the measurements: a
+    // measurement is already the truth plus noise, and noise added to it again inflates every
+    // replicate's misfit (the point estimate then fell outside its own interval). The estimate
+    // keeps each measurement's residual r from the chosen model's prediction m, less the noise
+    // it contains: m + sign(r) sqrt(max(0, r^2 - s^2)), so that E[(y* - m)^2] = r^2.
+    std::vector<double> truth_estimate(d.measurements.size());
+    for (std::size_t i = 0; i < d.measurements.size(); ++i) {
+      const auto& m = d.measurements[i];
+      const double predicted = d.chosen.predicted[static_cast<std::size_t>(d.measured_columns[i])];
+      const double miss = m.value - predicted;
+      truth_estimate[i] = m.lower_bound || !std::isfinite(predicted)
+                              ? m.value
+                              : predicted + std::copysign(std::sqrt(std::max(0.0, miss * miss - m.sd * m.sd)), miss);
+    }
     for (int b = 0; b < options.bootstrap; ++b) {
       std::vector<Measurement> replica = d.measurements;
-      for (auto& m : replica) {
-        const double normal = random.standard_normal();  // drawn for a bound too, so the stream stays aligned
-        if (!m.lower_bound) m.value += m.sd * normal;     // a bound is the rig's limit
+      for (std::size_t i = 0; i < replica.size(); ++i) {
+        auto& m = replica[i];
+        const double normal = random.standard_normal();                    // drawn for a bound too, so the stream stays aligned
+        if (!m.lower_bound) m.value = truth_estimate[i] + m.sd * normal;  // a bound is the rig's limit
       }
       Problem p = problem;
       p.measurements = &replica;
@@ -924,14 +968,16 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
       held_out(chosen_emulator, p, f1, seed + 4000 + b);
       before.push_back(f0.gap);
       after.push_back(f1.gap);
-      shrink.push_back(f0.held_out_gap > 0.0 ? 1.0 - f1.held_out_gap / f0.held_out_gap : 0.0);
+      if (f0.held_out_gap > 0.0) shrink.push_back(1.0 - f1.held_out_gap / f0.held_out_gap);
     }
     g.before_low = percentile(before, 0.025);
     g.before_high = percentile(before, 0.975);
     g.after_low = percentile(after, 0.025);
     g.after_high = percentile(after, 0.975);
-    g.shrinkage_low = percentile(shrink, 0.025);
-    g.shrinkage_high = percentile(shrink, 0.975);
+    if (!shrink.empty()) {
+      g.shrinkage_low = percentile(shrink, 0.025);
+      g.shrinkage_high = percentile(shrink, 0.975);
+    }
   }
   std::vector<const ModelSpec*> checked{&d.baseline.model};
   if (!d.chosen.model.is_baseline()) checked.push_back(&d.chosen.model);
@@ -953,7 +999,6 @@ void confirm(EmulatorSet& emulators, Diagnosis& d, std::uint64_t seed) {
     Eigen::MatrixXd point(1, static_cast<Eigen::Index>(fit.parameters.size()));
     for (std::size_t j = 0; j < fit.parameters.size(); ++j) point(0, static_cast<Eigen::Index>(j)) = fit.parameters[j];
     const RunOutputs out = emulators.simulator().simulate(fit.model, point, seed, "confirm:" + fit.model.name());
-    // A real run has no emulator variance, but its own seed noise.
     const auto at = emulators.get(fit.model).predict(
         Eigen::Map<const Eigen::VectorXd>(fit.unit_point.data(), static_cast<Eigen::Index>(fit.unit_point.size())));
     values.assign(d.observables.size(), not_a_number);
@@ -964,7 +1009,10 @@ void confirm(EmulatorSet& emulators, Diagnosis& d, std::uint64_t seed) {
     for (std::size_t i = 0; i < d.measurements.size(); ++i) {
       const auto col = static_cast<std::size_t>(d.measured_columns[i]);
       const auto& m = d.measurements[i];
-      const double var = residual_variance(m.sd * m.sd, 0.0, at.noise(static_cast<Eigen::Index>(col)), m.repeats);
+      // The run's own seed noise stands where the emulator's variance would: the run is one
+      // draw around the mean the measurement is compared with, beside the measurement's noise.
+      const double seed_noise = at.noise(static_cast<Eigen::Index>(col));
+      const double var = residual_variance(m.sd * m.sd, seed_noise, seed_noise, m.repeats);
       // A simulated bound counts as a value (the run says only that the quantity lies above it).
       z[col] = standardised_residual(m.value, m.lower_bound, values[col], var);
       if (std::isfinite(z[col])) {

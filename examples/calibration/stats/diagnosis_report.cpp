@@ -64,6 +64,7 @@ std::string describe_verdict(const Verdict& v) {
 json::Value to_json(const Diagnosis& d) {
   json::Value root = json::Value::object();
   root.set("simulator", json::Value(d.simulator));
+  root.set("input_notes", strings(d.input_notes));
   json::Value observables = json::Value::array();
   for (const auto& o : d.observables) observables.push_back(json::Value(o.label()));
   root.set("observables", observables);
@@ -147,7 +148,7 @@ json::Value to_json(const Diagnosis& d) {
   gap.set("after", json::Value(g.after));
   gap.set("held_out_before", number_or_null(g.held_out_before));
   gap.set("held_out_after", number_or_null(g.held_out_after));
-  gap.set("shrinkage", json::Value(g.shrinkage));
+  gap.set("shrinkage", number_or_null(g.shrinkage));
   gap.set("before_interval", numbers({g.before_low, g.before_high}));
   gap.set("after_interval", numbers({g.after_low, g.after_high}));
   gap.set("shrinkage_interval", numbers({g.shrinkage_low, g.shrinkage_high}));
@@ -189,6 +190,7 @@ void write_report(const Diagnosis& d, const fs::path& directory, const std::stri
                                  d.chosen.model.name(), num(d.confirmed.gap_after), num(d.chosen.gap)));
   report.paragraph(fmt::format("Simulator: {}. {} measured observables of {} the simulator gives.", d.simulator, d.measurements.size(),
                                d.observables.size()));
+  for (const auto& note : d.input_notes) report.paragraph("Note: " + note + ".");
 
   // Where.
   report.heading(2, "Where: the calibrated baseline's residuals");
@@ -261,8 +263,10 @@ void write_report(const Diagnosis& d, const fs::path& directory, const std::stri
   // How far.
   const GapSummary& g = d.gap;
   report.heading(2, "How far: the gap before and after");
-  rows = {{"G (all observables)", num(g.before), fmt::format("{} .. {}", num(g.before_low), num(g.before_high)), num(g.after),
-           fmt::format("{} .. {}", num(g.after_low), num(g.after_high))},
+  const auto interval = [](double low, double high) {
+    return std::isfinite(low) && std::isfinite(high) ? fmt::format("{} .. {}", num(low), num(high)) : std::string("not computed");
+  };
+  rows = {{"G (all observables)", num(g.before), interval(g.before_low, g.before_high), num(g.after), interval(g.after_low, g.after_high)},
           {"G held out", num(g.held_out_before), "", num(g.held_out_after), ""},
           {"G confirmed by simulation", num(d.confirmed.gap_before), "", num(d.confirmed.gap_after), ""}};
   if (!effect_chosen)
@@ -270,8 +274,13 @@ void write_report(const Diagnosis& d, const fs::path& directory, const std::stri
   std::vector<std::string> gap_header{"", "baseline", "95 % bootstrap"};
   if (effect_chosen) gap_header.insert(gap_header.end(), {d.chosen.model.name(), "95 % bootstrap"});
   report.table(gap_header, rows);
-  report.paragraph(fmt::format("Held-out gap shrinkage: {:.0f} % (95 % bootstrap {:.0f} .. {:.0f} %).", 100 * g.shrinkage, 100 * g.shrinkage_low,
-                               100 * g.shrinkage_high));
+  if (!std::isfinite(g.shrinkage))
+    report.paragraph("Held-out gap shrinkage: not computed (one measured group: nothing is held out).");
+  else if (!std::isfinite(g.shrinkage_low))
+    report.paragraph(fmt::format("Held-out gap shrinkage: {:.0f} % (no bootstrap interval: --bootstrap 0).", 100 * g.shrinkage));
+  else
+    report.paragraph(fmt::format("Held-out gap shrinkage: {:.0f} % (95 % bootstrap {:.0f} .. {:.0f} %).", 100 * g.shrinkage,
+                                 100 * g.shrinkage_low, 100 * g.shrinkage_high));
 
   if (!d.emulator_quality.empty()) {
     rows.clear();

@@ -56,7 +56,7 @@ std::vector<double> twin_measurement_sd(Simulator& simulator, const TwinOptions&
   return sd;
 }
 
-std::vector<TwinCase> generate_twins(Simulator& simulator, const TwinOptions& options) {
+std::vector<TwinCase> generate_twins(Simulator& simulator, const TwinOptions& options, Simulator* truth_simulator) {
   if (options.cases < 1) throw InputError("twin generate: --cases must be at least 1");
   const auto catalog = simulator.effects();
   const auto truths = simulator.truth_effects();
@@ -124,7 +124,8 @@ std::vector<TwinCase> generate_twins(Simulator& simulator, const TwinOptions& op
     Eigen::MatrixXd points(repeats, static_cast<Eigen::Index>(a.parameters.size()));
     for (int r = 0; r < repeats; ++r)
       for (std::size_t j = 0; j < a.parameters.size(); ++j) points(r, static_cast<Eigen::Index>(j)) = a.parameters[j];
-    const RunOutputs truth = simulator.simulate(a.truth, points, a.seed, fmt::format("twin:case-{}", a.index));
+    const RunOutputs truth =
+        (truth_simulator ? *truth_simulator : simulator).simulate(a.truth, points, a.seed, fmt::format("twin:case-{}", a.index));
     SeededRandom noise(a.seed ^ 0xA5A5A5A5ULL);
     for (std::size_t k = 0; k < observables.size(); ++k) {
       const auto column = static_cast<Eigen::Index>(k);
@@ -211,7 +212,7 @@ TwinSummary summarise(const std::vector<TwinOutcome>& outcomes) {
     }
     if (o.answer.category == "effect" || o.answer.category == "two-effects") {
       ++s.effect_cases;
-      shrink.push_back(o.shrinkage);
+      if (std::isfinite(o.shrinkage)) shrink.push_back(o.shrinkage);
       const double m = o.answer.magnitude;
       const std::string bin = m < 0.4 ? "0.15-0.4" : m < 0.7 ? "0.4-0.7" : "0.7-1";
       power[bin].second += 1;
@@ -225,7 +226,7 @@ TwinSummary summarise(const std::vector<TwinOutcome>& outcomes) {
       if (g >= visible_gap) {
         ++s.visible_cases;
         visible_top1 += o.top1 ? 1 : 0;
-        visible_shrink.push_back(o.shrinkage);
+        if (std::isfinite(o.shrinkage)) visible_shrink.push_back(o.shrinkage);
       }
     }
     if (!o.ablation_verdict.empty()) {

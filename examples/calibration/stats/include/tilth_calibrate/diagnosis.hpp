@@ -266,10 +266,10 @@ struct Verdict {
 struct GapSummary {
   double before = 0.0, after = 0.0;                    // G of the baseline and the chosen model
   double held_out_before = 0.0, held_out_after = 0.0;  // the same on held-out predictions
-  // Bootstrap 2.5 % and 97.5 % points over the measurement noise.
-  double before_low = 0.0, before_high = 0.0, after_low = 0.0, after_high = 0.0;
-  double shrinkage = 0.0;  // 1 - held_out_after / held_out_before
-  double shrinkage_low = 0.0, shrinkage_high = 0.0;
+  // Bootstrap 2.5 % and 97.5 % points over the measurement noise (NaN: no bootstrap ran).
+  double before_low = not_a_number, before_high = not_a_number, after_low = not_a_number, after_high = not_a_number;
+  double shrinkage = not_a_number;  // 1 - held_out_after / held_out_before (NaN: nothing held out)
+  double shrinkage_low = not_a_number, shrinkage_high = not_a_number;
 };
 
 // An observable the simulator gives but nobody measured, and how far a candidate's prediction
@@ -283,6 +283,9 @@ struct InformativeObservable {
 
 struct Diagnosis {
   std::string simulator;
+  // What the diagnosis assumed of its input (an sd given with --sd, a condition not compared,
+  // a measurement not used), for the report and the JSON.
+  std::vector<std::string> input_notes;
   std::vector<ObservableId> observables;  // all the simulator gives
   std::vector<Measurement> measurements;  // what was measured (a subset)
   std::vector<int> measured_columns;      // their columns in observables

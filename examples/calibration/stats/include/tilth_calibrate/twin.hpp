@@ -56,7 +56,10 @@ struct TwinCase {
 // The stated measurement sd of each simulator observable (TwinOptions::noise_fraction).
 [[nodiscard]] std::vector<double> twin_measurement_sd(Simulator& simulator, const TwinOptions& options);
 
-[[nodiscard]] std::vector<TwinCase> generate_twins(Simulator& simulator, const TwinOptions& options);
+// The truths are simulated on `truth_simulator` where given (a DEM simulator with a run store
+// of its own, sealed beside the answers: the store the diagnosis opens then holds no run of a
+// hidden truth), else on `simulator`, which runs the noise-reference runs.
+[[nodiscard]] std::vector<TwinCase> generate_twins(Simulator& simulator, const TwinOptions& options, Simulator* truth_simulator = nullptr);
 
 // The verdict as one label: "none" (no effect needed), an effect name, "a+b" (two effects),
 // "not-identifiable", "none-of-the-candidates".
