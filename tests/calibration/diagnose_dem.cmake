@@ -25,8 +25,10 @@ if(SQLITE3)
 endif()
 # The same draw again (as after a kill) reuses every run; another draw into the folder is refused.
 run_step(${PROGRAM} twin generate --simulator dem --suite "${WORK_DIR}/suite.yaml" --cases 1 --seed 5150 --noise-runs 4 --jobs 2 --out "${WORK_DIR}")
-if(NOT last_output MATCHES "runs: 0 simulated, [0-9]+ from the store [^\n]*runs.sqlite\)\nruns: 0 simulated")
-  message(FATAL_ERROR "the same draw again simulated:\n${last_output}")
+string(REGEX MATCHALL "runs: 0 simulated" nothing_simulated "${last_output}")
+list(LENGTH nothing_simulated stores_reused)
+if(NOT stores_reused EQUAL 2)
+  message(FATAL_ERROR "the same draw again simulated (both stores should say 0 simulated):\n${last_output}")
 endif()
 execute_process(COMMAND ${PROGRAM} twin generate --simulator dem --suite "${WORK_DIR}/suite.yaml" --cases 1 --seed 5151 --out "${WORK_DIR}" --quiet
                 RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
