@@ -30,11 +30,8 @@ list(LENGTH nothing_simulated stores_reused)
 if(NOT stores_reused EQUAL 2)
   message(FATAL_ERROR "the same draw again simulated (both stores should say 0 simulated):\n${last_output}")
 endif()
-execute_process(COMMAND ${PROGRAM} twin generate --simulator dem --suite "${WORK_DIR}/suite.yaml" --cases 1 --seed 5151 --out "${WORK_DIR}" --quiet
-                RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(status EQUAL 0 OR NOT err MATCHES "this folder holds another twin suite")
-  message(FATAL_ERROR "another draw into a used twin folder was not refused (status ${status}):\n${out}${err}")
-endif()
+expect_refused("another draw into a used twin folder" "this folder holds another twin suite"
+               ${PROGRAM} twin generate --simulator dem --suite "${WORK_DIR}/suite.yaml" --cases 1 --seed 5151 --out "${WORK_DIR}" --quiet)
 # The twin's measurements carry the units the experiments report.
 file(READ "${WORK_DIR}/case-001/measurements.yaml" measured)
 if(NOT measured MATCHES "repose_angle: {[^}]*unit: deg" OR NOT measured MATCHES "pile_height: {[^}]*unit: m[,}]")

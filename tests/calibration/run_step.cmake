@@ -9,3 +9,12 @@ function(run_step)
   endif()
   set(last_output "${out}${err}" PARENT_SCOPE)
 endfunction()
+
+# expect_refused(WHAT PATTERN COMMAND...): runs a command that must fail with stderr matching
+# PATTERN; WHAT names the input in the failure message.
+function(expect_refused what pattern)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(status EQUAL 0 OR NOT err MATCHES "${pattern}")
+    message(FATAL_ERROR "${what} was not refused (status ${status}):\n${out}${err}")
+  endif()
+endfunction()

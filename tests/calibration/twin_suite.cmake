@@ -34,11 +34,8 @@ set(units_dir "${WORK_DIR}-units")
 file(REMOVE_RECURSE "${units_dir}")
 file(WRITE "${units_dir}/measured.yaml" "source: physical\nrecords:\n  - experiment: rod-drop\n    conditions: {drop_height: 0.2}\n"
                                         "    observables:\n      insertion_depth: {value: 22, sd: 1, n: 1, unit: mm}\n")
-execute_process(COMMAND ${PROGRAM} diagnose "${units_dir}/measured.yaml" --simulator analytic --out "${units_dir}/out" --quiet
-                RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(status EQUAL 0 OR NOT err MATCHES "the file gives it in 'mm', the simulator reports it in 'm'")
-  message(FATAL_ERROR "a measurement in mm against a simulator in m was not refused (status ${status}):\n${out}${err}")
-endif()
+expect_refused("a measurement in mm against a simulator in m" "the file gives it in 'mm', the simulator reports it in 'm'"
+               ${PROGRAM} diagnose "${units_dir}/measured.yaml" --simulator analytic --out "${units_dir}/out" --quiet)
 # Two records of one simulated observable are refused (they would count it twice); an sd given
 # with --sd is said in the report and the JSON; a candidate listed twice and a twin without
 # noise are refused.
@@ -46,11 +43,8 @@ file(WRITE "${units_dir}/twice.yaml" "source: physical\nrecords:\n  - experiment
                                      "    observables:\n      sliding_angle: {value: 22, sd: 1, n: 1, unit: deg}\n"
                                      "  - experiment: slope-friction\n    conditions: {tilt_rate: 5}\n"
                                      "    observables:\n      sliding_angle: {value: 25, sd: 1, n: 1, unit: deg}\n")
-execute_process(COMMAND ${PROGRAM} diagnose "${units_dir}/twice.yaml" --simulator analytic --out "${units_dir}/twice" --quiet
-                RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(status EQUAL 0 OR NOT err MATCHES "slope-friction/sliding_angle is measured by two records")
-  message(FATAL_ERROR "two records of one observable were not refused (status ${status}):\n${out}${err}")
-endif()
+expect_refused("two records of one observable" "slope-friction/sliding_angle is measured by two records"
+               ${PROGRAM} diagnose "${units_dir}/twice.yaml" --simulator analytic --out "${units_dir}/twice" --quiet)
 file(READ "${WORK_DIR}/case-003/measurements.yaml" case_measured)
 string(REGEX REPLACE "(repose_angle: {value: [-0-9.e+]+, )sd: [-0-9.e+]+" "\\1sd: null" no_sd "${case_measured}")
 file(WRITE "${units_dir}/no_sd.yaml" "${no_sd}")
@@ -65,26 +59,17 @@ endif()
 if(NOT assumed_report MATCHES "not computed")
   message(FATAL_ERROR "--bootstrap 0 reported intervals it did not compute")
 endif()
-execute_process(COMMAND ${PROGRAM} diagnose "${WORK_DIR}/case-003/measurements.yaml" --simulator analytic --out "${units_dir}/twice2"
-                        --candidates stiffness,stiffness --quiet RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(status EQUAL 0 OR NOT err MATCHES "'stiffness' is listed twice")
-  message(FATAL_ERROR "a candidate listed twice was not refused (status ${status}):\n${out}${err}")
-endif()
-execute_process(COMMAND ${PROGRAM} twin generate --simulator analytic --cases 1 --noise 0 --out "${units_dir}/no-noise" --quiet
-                RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(status EQUAL 0 OR NOT err MATCHES "--noise must be > 0")
-  message(FATAL_ERROR "a twin without measurement noise was not refused (status ${status}):\n${out}${err}")
-endif()
+expect_refused("a candidate listed twice" "'stiffness' is listed twice" ${PROGRAM} diagnose "${WORK_DIR}/case-003/measurements.yaml"
+               --simulator analytic --out "${units_dir}/twice2" --candidates stiffness,stiffness --quiet)
+expect_refused("a twin without measurement noise" "--noise must be > 0"
+               ${PROGRAM} twin generate --simulator analytic --cases 1 --noise 0 --out "${units_dir}/no-noise" --quiet)
 # A diagnosis suite with a key given twice is refused, naming it; the embedded DEM suite loads
 # (its settings are checked with each group's conditions, not alone): with the run store made
 # impossible to open (a folder in its place), the diagnosis stops there, past the suite.
 file(WRITE "${units_dir}/repeated.yaml" "name: repeated\nsettings:\n  rod-drop: {scale: 0.1, scale: 0.2}\ngroups:\n"
                                         "  - experiment: rod-drop\n    observables: [insertion_depth]\n")
-execute_process(COMMAND ${PROGRAM} diagnose "${units_dir}/measured.yaml" --suite "${units_dir}/repeated.yaml" --out "${units_dir}/out2"
-                        --quiet RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(status EQUAL 0 OR NOT err MATCHES "repeated.yaml:3:[0-9]+: settings.rod-drop.scale: given twice")
-  message(FATAL_ERROR "a suite with a repeated key was not refused (status ${status}):\n${out}${err}")
-endif()
+expect_refused("a suite with a repeated key" "repeated.yaml:3:[0-9]+: settings.rod-drop.scale: given twice"
+               ${PROGRAM} diagnose "${units_dir}/measured.yaml" --suite "${units_dir}/repeated.yaml" --out "${units_dir}/out2" --quiet)
 file(MAKE_DIRECTORY "${units_dir}/embedded/runs.sqlite")
 execute_process(COMMAND ${PROGRAM} diagnose "${units_dir}/measured.yaml" --out "${units_dir}/embedded" --quiet
                 RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
