@@ -15,13 +15,11 @@ run_step(${PROGRAM} twin score "${WORK_DIR}")
 if(NOT EXISTS "${WORK_DIR}/sealed/runs.sqlite")
   message(FATAL_ERROR "twin generate kept no sealed store of the truth runs")
 endif()
-find_program(SQLITE3 sqlite3)
-if(SQLITE3)
-  execute_process(COMMAND ${SQLITE3} "${WORK_DIR}/runs.sqlite" "select count(*) from runs where stage like 'twin:case-%'"
-                  OUTPUT_VARIABLE truths_visible OUTPUT_STRIP_TRAILING_WHITESPACE)
-  if(NOT truths_visible STREQUAL "0")
-    message(FATAL_ERROR "${truths_visible} truth runs in the store twin diagnose opens")
-  endif()
+# SQLite keeps text as written: a truth run's stage name, `twin:case-N`, in the file's bytes.
+file(STRINGS "${WORK_DIR}/runs.sqlite" truths_visible REGEX "twin:case-")
+file(STRINGS "${WORK_DIR}/sealed/runs.sqlite" truths_sealed REGEX "twin:case-")
+if(truths_visible OR NOT truths_sealed)
+  message(FATAL_ERROR "truth runs in the store twin diagnose opens, or none in the sealed one")
 endif()
 # The same draw again (as after a kill) reuses every run; another draw into the folder is refused.
 run_step(${PROGRAM} twin generate --simulator dem --suite "${WORK_DIR}/suite.yaml" --cases 1 --seed 5150 --noise-runs 4 --jobs 2 --out "${WORK_DIR}")

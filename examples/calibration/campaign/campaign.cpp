@@ -307,7 +307,8 @@ Campaign load_campaign(const std::filesystem::path& path) {
   {
     std::vector<FactorRange> ranges;
     for (const auto& f : c.factors) ranges.push_back({f.symbol, f.low, f.high});
-    const Eigen::MatrixXd runs = coded_to_actual(plackett_burman(static_cast<int>(c.factors.size()), c.screening_runs, 1).coded, ranges);
+    const int centre = c.screening_centre > 0 ? 1 : 0;  // the centre runs are alike
+    const Eigen::MatrixXd runs = coded_to_actual(plackett_burman(static_cast<int>(c.factors.size()), c.screening_runs, centre).coded, ranges);
     for (Eigen::Index i = 0; i < runs.rows(); ++i) {
       Settings s = c.settings_for(c.target.experiment);
       std::string where;

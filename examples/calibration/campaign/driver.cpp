@@ -456,11 +456,20 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
     const auto paper = paper_table(c, "table7_steepest_ascent.csv");  // presence says: the paper's campaign
     const std::map<std::string, double> paper_optimum = {{"G", 0.400}, {"C", 0.040}, {"E", 0.404}, {"A", 0.522},
                                                          {"B", 0.6},   {"D", 0.5},   {"F", 0.2}};
+    // A factor carried on that no term of the reduced model holds is not set by the optimum.
+    const auto in_model = [&](std::size_t position_in_box) {
+      return std::any_of(bbd_fit.terms.begin(), bbd_fit.terms.end(), [&](const TermEstimate& t) {
+        return position_in_box < t.term.powers.size() && t.term.powers[position_in_box] > 0;
+      });
+    };
     for (const auto& [f, v] : chosen) {
-      std::vector<std::string> row = {f->symbol, f->parameter, level(v),
-                                      std::find(so.moving.begin(), so.moving.end(), static_cast<std::size_t>(&*f - &c.factors[0])) != so.moving.end()
-                                          ? (no_factor_term ? "not calibrated (no model term)" : "optimised")
-                                          : "held"};
+      const auto moved = std::find(so.moving.begin(), so.moving.end(), static_cast<std::size_t>(&*f - &c.factors[0]));
+      std::string how = "held";
+      if (moved != so.moving.end())
+        how = no_factor_term                                                        ? "not calibrated (no model term)"
+              : !in_model(static_cast<std::size_t>(moved - so.moving.begin())) ? "not in the reduced model (not calibrated)"
+                                                                                      : "optimised";
+      std::vector<std::string> row = {f->symbol, f->parameter, level(v), how};
       if (paper) row.push_back(paper_optimum.count(f->symbol) ? level(paper_optimum.at(f->symbol)) : "");
       rows.push_back(row);
     }

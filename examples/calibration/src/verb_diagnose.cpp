@@ -199,9 +199,9 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
         for (const auto& item : cli::split_list(m.id.condition))
           if (item.substr(0, item.find('=')) == key) set_by_group = true;
         if (!set_by_group)
-          notes.push_back(fmt::format("{} was measured at {} = {}, which the simulator's {} does not set (its settings fix {}): check "
-                                      "that they agree",
-                                      m.id.label(), key, ex::format_value(value), m.id.label(), key));
+          notes.push_back(fmt::format("{} was measured at {} = {}, which the simulator's {} does not take as a condition (the suite's "
+                                      "settings fix it, or it is no parameter of the experiment): check that they agree",
+                                      m.id.label(), key, ex::format_value(value), m.id.label()));
       }
       if (!m.id.unit.empty() && o.unit != m.id.unit)
         throw InputError(fmt::format("{}: {}/{}: the file gives it in '{}', the simulator reports it in '{}': convert the measurement",
@@ -266,6 +266,11 @@ ex::ObservableFile measurement_file(const std::vector<dx::Measurement>& measurem
 }
 
 std::string case_name(int index) { return fmt::format("case-{:03d}", index); }
+
+// A figure for the score's tables and JSON: "-" and null where it was not computed (NaN).
+std::string percent_or_dash(double share) { return std::isfinite(share) ? fmt::format("{:.0f} %", 100 * share) : std::string("-"); }
+std::string number_or_dash(double x) { return std::isfinite(x) ? fmt::format("{:.2f}", x) : std::string("-"); }
+json::Value finite_or_null(double x) { return std::isfinite(x) ? json::Value(x) : json::Value(); }
 
 json::Value answer_json(const dx::TwinAnswer& a, const std::vector<dx::Parameter>& parameters) {
   json::Value x = json::Value::object();
@@ -356,12 +361,28 @@ int twin_generate(std::span<const std::string> raw) {
       if (!x) return value == if_absent;
       return x->kind() == json::Value::Kind::number && x->as_number(key) == value;
     };
-    if (earlier.at("simulator").as_string("simulator") != simulator_kind || !same("cases", options.cases, 20) ||
-        !same("seed", static_cast<double>(options.seed), 1) || !same("noise_fraction", options.noise_fraction, 0.08) ||
-        !same("repeats", options.repeats, 1))
-      throw InputError(fmt::format("{}: this folder holds another twin suite (twin.json: another simulator, case count, seed, noise or "
-                                   "repeats); generate into a new folder (copy runs.sqlite there to reuse its simulations)",
-                                   out.string()));
+    // The suite as twin.json names it (inside the folder: relative to it); without --suite the
+    // embedded one, whose copy lies at the same place in every folder.
+    const json::Value* earlier_suite = earlier.find("suite");
+    const std::string suite_then = earlier_suite ? fs::weakly_canonical(out / earlier_suite->as_string("suite")).string() : "";
+    const std::optional<std::string> suite_now = args.value("suite");
+    const bool same_suite = simulator_kind != "dem" || !suite_now || (!suite_then.empty() && fs::weakly_canonical(*suite_now).string() == suite_then);
+    std::string differs;
+    const auto check = [&](bool agrees, const char* key) {
+      if (!agrees) differs += (differs.empty() ? "" : ", ") + std::string(key);
+    };
+    check(earlier.at("simulator").as_string("simulator") == simulator_kind, "simulator");
+    check(same_suite, "suite");
+    check(same("cases", options.cases, 20), "cases");
+    check(same("seed", static_cast<double>(options.seed), 1), "seed");
+    check(same("noise_fraction", options.noise_fraction, 0.08), "noise");
+    check(same("noise_runs", options.noise_reference_runs, 16), "noise-runs");
+    check(same("repeats", options.repeats, 1), "repeats");
+    check(simulator_kind != "analytic" || same("seed_noise", seed_noise_option(args), 1.0), "seed-noise");
+    if (!differs.empty())
+      throw InputError(fmt::format("{}: this folder holds another twin suite (its twin.json differs in: {}); generate into a new folder "
+                                   "(copy runs.sqlite there to reuse its simulations)",
+                                   out.string(), differs));
   }
   fs::create_directories(out);
   const double seed_noise = seed_noise_option(args);
@@ -402,6 +423,7 @@ int twin_generate(std::span<const std::string> raw) {
   setup.set("seed", json::Value(static_cast<double>(options.seed)));
   setup.set("noise_fraction", json::Value(options.noise_fraction));
   setup.set("repeats", json::Value(options.repeats));
+  setup.set("noise_runs", json::Value(options.noise_reference_runs));
   json::Value noise = json::Value::object();
   const auto ids = session.simulator->observables();
   for (std::size_t k = 0; k < ids.size(); ++k) noise.set(ids[k].label(), json::Value(sd[k]));
@@ -532,8 +554,8 @@ int twin_score(std::span<const std::string> raw) {
     for (std::size_t j = d.baseline.parameters.size(); j < answer.parameters.size(); ++j) truth_phi += (truth_phi.empty() ? "" : " ") + fmt::format("{:.4g}", answer.parameters[j]);
     for (const double x : o.recovered) recovered += (recovered.empty() ? "" : " ") + fmt::format("{:.4g}", x);
     rows.push_back({case_name(answer.index), dx::truth_label(answer), fmt::format("{:.2f}", answer.magnitude), o.verdict, o.top1 ? "yes" : "no",
-                    o.top2 ? "yes" : "no", fmt::format("{:.2f}", o.held_out_before), fmt::format("{:.2f}", o.held_out_after),
-                    std::isfinite(o.shrinkage) ? fmt::format("{:.0f} %", 100 * o.shrinkage) : std::string("-"), truth_phi, recovered,
+                    o.top2 ? "yes" : "no", number_or_dash(o.held_out_before), number_or_dash(o.held_out_after),
+                    percent_or_dash(o.shrinkage), truth_phi, recovered,
                     o.ablation_verdict});
   }
   const dx::TwinSummary s = dx::summarise(outcomes);
@@ -548,12 +570,12 @@ int twin_score(std::span<const std::string> raw) {
                 {"top-1 accuracy", fmt::format("{:.0f} %", 100 * s.top1)},
                 {"top-2 accuracy", fmt::format("{:.0f} %", 100 * s.top2)},
                 {"false alarms on 'none'", fmt::format("{:.0f} % of {}", 100 * s.false_alarm, s.none_cases)},
-                {"median held-out gap shrinkage (effect cases)", fmt::format("{:.0f} % over {}", 100 * s.median_shrinkage, s.effect_cases)},
+                {"median held-out gap shrinkage (effect cases)", fmt::format("{} over {}", percent_or_dash(s.median_shrinkage), s.shrinkage_cases)},
                 {"effect cases with the gap at least halved", fmt::format("{:.0f} %", 100 * s.share_halved)},
                 {fmt::format("effect cases the experiments show (held-out G before >= {:g})", dx::visible_gap),
                  fmt::format("{} of {}", s.visible_cases, s.effect_cases)},
                 {"top-1 over those", s.visible_cases ? fmt::format("{:.0f} %", 100 * s.visible_top1) : "-"},
-                {"median held-out gap shrinkage over those", s.visible_cases ? fmt::format("{:.0f} %", 100 * s.visible_median_shrinkage) : "-"},
+                {"median held-out gap shrinkage over those", percent_or_dash(s.visible_median_shrinkage)},
                 {"top-1 with repose angle alone (ablation)", s.ablation_top1 < 0 ? "not run" : fmt::format("{:.0f} %", 100 * s.ablation_top1)}});
   report.heading(2, "Confusion matrix (rows: truth, columns: verdict)");
   std::vector<std::string> header{"truth \\ verdict"};
@@ -611,16 +633,16 @@ plot "confusion.dat" using 2:1:3 with image notitle, "" using 2:1:(stringcolumn(
   summary.set("false_alarm", json::Value(s.false_alarm));
   summary.set("none_cases", json::Value(s.none_cases));
   summary.set("effect_cases", json::Value(s.effect_cases));
-  summary.set("median_shrinkage", json::Value(s.median_shrinkage));
+  summary.set("median_shrinkage", finite_or_null(s.median_shrinkage));
   summary.set("share_halved", json::Value(s.share_halved));
   summary.set("visible_gap", json::Value(dx::visible_gap));
   summary.set("visible_cases", json::Value(s.visible_cases));
   summary.set("visible_top1", s.visible_cases ? json::Value(s.visible_top1) : json::Value());
-  summary.set("visible_median_shrinkage", s.visible_cases ? json::Value(s.visible_median_shrinkage) : json::Value());
+  summary.set("visible_median_shrinkage", finite_or_null(s.visible_median_shrinkage));
   summary.set("ablation_top1", s.ablation_top1 < 0 ? json::Value() : json::Value(s.ablation_top1));
   json::write_file(out / "summary.json", summary);
-  fmt::print("{} cases: top-1 {:.0f} %, top-2 {:.0f} %, false alarms {:.0f} % of {} none, median held-out shrinkage {:.0f} %{}\nreport: {}\n", s.cases,
-             100 * s.top1, 100 * s.top2, 100 * s.false_alarm, s.none_cases, 100 * s.median_shrinkage,
+  fmt::print("{} cases: top-1 {:.0f} %, top-2 {:.0f} %, false alarms {:.0f} % of {} none, median held-out shrinkage {}{}\nreport: {}\n", s.cases,
+             100 * s.top1, 100 * s.top2, 100 * s.false_alarm, s.none_cases, percent_or_dash(s.median_shrinkage),
              s.ablation_top1 < 0 ? "" : fmt::format(", repose angle alone top-1 {:.0f} %", 100 * s.ablation_top1), (out / "report.md").string());
   return 0;
 }

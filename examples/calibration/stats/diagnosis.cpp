@@ -939,16 +939,26 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
     // Replicates are drawn around the truth's best estimate, not around the measurements: a
     // measurement is already the truth plus noise, and noise added to it again inflates every
     // replicate's misfit (the point estimate then fell outside its own interval). The estimate
-    // keeps each measurement's residual r from the chosen model's prediction m, less the noise
-    // it contains: m + sign(r) sqrt(max(0, r^2 - s^2)), so that E[(y* - m)^2] = r^2.
+    // keeps the residuals r from the chosen model's predictions m, shrunk by one factor k so
+    // that, summed in the fit's weights 1/V, the replicates' expected squared residuals equal the
+    // measured ones: k^2 sum r^2/V + sum s^2/V = sum r^2/V (k = 0 where the residuals are all
+    // noise). One pooled factor, as clipping each residual alone would bias a fit that is right.
     std::vector<double> truth_estimate(d.measurements.size());
+    double noise_sum = 0.0, residual_sum = 0.0;
+    for (std::size_t i = 0; i < d.measurements.size(); ++i) {
+      const auto& m = d.measurements[i];
+      const auto col = static_cast<std::size_t>(d.measured_columns[i]);
+      const double predicted = d.chosen.predicted[col], sd = d.chosen.prediction_sd[col];
+      if (m.lower_bound || !std::isfinite(predicted) || !(sd > 0.0)) continue;
+      const double miss = m.value - predicted;
+      noise_sum += m.sd * m.sd / (sd * sd);
+      residual_sum += miss * miss / (sd * sd);
+    }
+    const double residual_kept = residual_sum > 0.0 ? std::sqrt(std::max(0.0, 1.0 - noise_sum / residual_sum)) : 0.0;
     for (std::size_t i = 0; i < d.measurements.size(); ++i) {
       const auto& m = d.measurements[i];
       const double predicted = d.chosen.predicted[static_cast<std::size_t>(d.measured_columns[i])];
-      const double miss = m.value - predicted;
-      truth_estimate[i] = m.lower_bound || !std::isfinite(predicted)
-                              ? m.value
-                              : predicted + std::copysign(std::sqrt(std::max(0.0, miss * miss - m.sd * m.sd)), miss);
+      truth_estimate[i] = m.lower_bound || !std::isfinite(predicted) ? m.value : predicted + residual_kept * (m.value - predicted);
     }
     for (int b = 0; b < options.bootstrap; ++b) {
       std::vector<Measurement> replica = d.measurements;

@@ -309,10 +309,13 @@ void write_report(const Diagnosis& d, const fs::path& directory, const std::stri
   std::string ranking = "model delta_bic\n";
   for (const auto& c : d.candidates) ranking += fmt::format("\"{}\" {:.6g}\n", c.model.name(), c.delta_bic);
   write_text_file(directory / "ranking.dat", ranking);
+  // Without a bootstrap interval a bar has none: its value at both ends (gnuplot drops NaN rows).
+  const auto or_value = [](double bound, double value) { return std::isfinite(bound) ? bound : value; };
   write_text_file(directory / "gap.dat", fmt::format("label value low high\n\"baseline\" {:.6g} {:.6g} {:.6g}\n\"{}\" {:.6g} {:.6g} {:.6g}\n"
                                                       "\"baseline held out\" {:.6g} {:.6g} {:.6g}\n\"{} held out\" {:.6g} {:.6g} {:.6g}\n",
-                                                      g.before, g.before_low, g.before_high, d.chosen.model.name(), g.after, g.after_low,
-                                                      g.after_high, g.held_out_before, g.held_out_before, g.held_out_before,
+                                                      g.before, or_value(g.before_low, g.before), or_value(g.before_high, g.before),
+                                                      d.chosen.model.name(), g.after, or_value(g.after_low, g.after),
+                                                      or_value(g.after_high, g.after), g.held_out_before, g.held_out_before, g.held_out_before,
                                                       d.chosen.model.name(), g.held_out_after, g.held_out_after, g.held_out_after));
   const std::string script = fmt::format(R"gp(set terminal svg size 900,{} noenhanced font "sans,11"
 set style data histograms

@@ -238,15 +238,14 @@ TwinSummary summarise(const std::vector<TwinOutcome>& outcomes) {
   s.top1 = static_cast<double>(top1) / s.cases;
   s.top2 = static_cast<double>(top2) / s.cases;
   s.false_alarm = s.none_cases > 0 ? static_cast<double>(alarms) / s.none_cases : 0.0;
+  s.shrinkage_cases = static_cast<int>(shrink.size());
   if (!shrink.empty()) {
     s.median_shrinkage = median(shrink);
     s.share_halved = static_cast<double>(std::count_if(shrink.begin(), shrink.end(), [](double x) { return x >= 0.5; })) /
                      static_cast<double>(shrink.size());
   }
-  if (!visible_shrink.empty()) {
-    s.visible_top1 = static_cast<double>(visible_top1) / s.visible_cases;
-    s.visible_median_shrinkage = median(visible_shrink);
-  }
+  if (s.visible_cases > 0) s.visible_top1 = static_cast<double>(visible_top1) / s.visible_cases;
+  if (!visible_shrink.empty()) s.visible_median_shrinkage = median(visible_shrink);
   if (ablation_runs > 0) s.ablation_top1 = static_cast<double>(ablation) / ablation_runs;
   s.confusion.assign(s.truth_labels.size(), std::vector<int>(s.verdict_labels.size(), 0));
   for (const auto& [key, n] : counts) s.confusion[key.first][key.second] = n;

@@ -92,7 +92,8 @@ struct TwinSummary {
   int none_cases = 0;
   double false_alarm = 0.0;            // share of "none" truths given any other verdict
   int effect_cases = 0;                // truths with an effect (one or two)
-  double median_shrinkage = 0.0;       // held-out gap shrinkage over those
+  double median_shrinkage = not_a_number;  // held-out gap shrinkage over those that have one (NaN: none)
+  int shrinkage_cases = 0;                 // effect cases with a held-out shrinkage (two groups or more)
   double share_halved = 0.0;           // of those, the share with shrinkage >= 0.5
   double ablation_top1 = -1.0;         // -1: no ablation run
   std::vector<std::string> truth_labels, verdict_labels;
@@ -103,7 +104,7 @@ struct TwinSummary {
   std::vector<std::pair<std::string, std::pair<int, int>>> power_by_gap;
   int visible_cases = 0;                  // effect cases with G before >= visible_gap
   double visible_top1 = 0.0;              // of those, the share named at top 1
-  double visible_median_shrinkage = 0.0;  // their median held-out gap shrinkage
+  double visible_median_shrinkage = not_a_number;  // their median held-out gap shrinkage (NaN: none)
 };
 
 [[nodiscard]] TwinSummary summarise(const std::vector<TwinOutcome>& outcomes);
