@@ -23,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "stored_runs.hpp"
 #include "test_support.hpp"
 #include "tilth_calibrate/csv.hpp"
 
@@ -54,25 +55,6 @@ Result run_command(const std::string& prefix, const std::vector<std::string>& ar
 }
 
 Result calibrate(const std::vector<std::string>& args, const fs::path& log) { return run_command("", args, log); }
-
-// The run store, read directly: run key -> (status, attempts).
-std::map<std::string, std::pair<std::string, int>> stored_runs(const fs::path& store) {
-  std::map<std::string, std::pair<std::string, int>> runs;
-  sqlite3* db = nullptr;
-  if (sqlite3_open_v2(store.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    sqlite3_close(db);
-    return runs;
-  }
-  sqlite3_busy_timeout(db, 5000);
-  sqlite3_stmt* s = nullptr;
-  if (sqlite3_prepare_v2(db, "SELECT run_key, status, attempts FROM runs", -1, &s, nullptr) == SQLITE_OK)
-    while (sqlite3_step(s) == SQLITE_ROW)
-      runs[reinterpret_cast<const char*>(sqlite3_column_text(s, 0))] = {reinterpret_cast<const char*>(sqlite3_column_text(s, 1)),
-                                                                        sqlite3_column_int(s, 2)};
-  sqlite3_finalize(s);
-  sqlite3_close(db);
-  return runs;
-}
 
 // The build recorded beside each run of the store.
 std::vector<std::string> stored_builds(const fs::path& store) {

@@ -3,7 +3,6 @@
 // run whose parameters the experiment refuses.
 
 #include <doctest/doctest.h>
-#include <sqlite3.h>
 
 #include <filesystem>
 #include <string>
@@ -12,6 +11,8 @@
 #include "campaign.hpp"
 #include "runner.hpp"
 #include "store.hpp"
+#include "stored_runs.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -36,19 +37,6 @@ class AnsweringExecutor final : public Executor {
   std::size_t executed = 0;
 };
 
-// Rows in the store's file: what it recorded, read as another program would.
-int stored_runs(const fs::path& file) {
-  sqlite3* db = nullptr;
-  REQUIRE(sqlite3_open_v2(file.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK);
-  sqlite3_stmt* query = nullptr;
-  REQUIRE(sqlite3_prepare_v2(db, "SELECT count(*) FROM runs", -1, &query, nullptr) == SQLITE_OK);
-  REQUIRE(sqlite3_step(query) == SQLITE_ROW);
-  const int count = sqlite3_column_int(query, 0);
-  sqlite3_finalize(query);
-  sqlite3_close(db);
-  return count;
-}
-
 // A small lump on a 4 cm plate: a lump_diameter over 2 cm is refused by the experiment
 // (the plate must be twice the lump each way), though valid as a value on its own.
 std::vector<RunRequest> lumps(const std::vector<std::string>& diameters) {
@@ -68,9 +56,7 @@ std::vector<RunRequest> lumps(const std::vector<std::string>& diameters) {
 
 TEST_SUITE("runner") {
   TEST_CASE("a run the experiment refuses fails as a run does: named, not stored, the others still run") {
-    const fs::path folder = fs::path(TILTH_CAMPAIGN_TEST_WORK) / "runner";
-    fs::remove_all(folder);
-    fs::create_directories(folder);
+    const fs::path folder = calibration_test::scratch_directory("runner");
     RunStore store(folder / "runs.sqlite");
     AnsweringExecutor executor;
     ProgressDisplay display(true);
@@ -87,7 +73,7 @@ TEST_SUITE("runner") {
     REQUIRE(failures.size() == 1);
     CHECK_MESSAGE(failures[0].find("lump 2 (slope-friction, seed 11): the experiment refuses these parameters: slope-friction: the plate") == 0,
                   failures[0]);
-    CHECK(stored_runs(folder / "runs.sqlite") == 2);  // the refused run has no scene, so no row
+    CHECK(stored_runs(folder / "runs.sqlite").size() == 2);  // the refused run has no scene, so no row
 
     // The stages that need every point stop, naming it, after the others ran (from the store now).
     try {

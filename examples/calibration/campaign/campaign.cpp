@@ -26,6 +26,12 @@ const Settings& Campaign::settings_for(const std::string& experiment) const {
   return none;
 }
 
+std::string conditions_text(const ex::ObservableRecord& record) {
+  std::string text;
+  for (const auto& [key, value] : record.conditions) text += fmt::format("{}{} = {}", text.empty() ? "" : ", ", key, ex::format_value(value));
+  return text;
+}
+
 const Factor& Campaign::factor(const std::string& symbol) const {
   for (const auto& f : factors)
     if (f.symbol == symbol) return f;
@@ -65,6 +71,10 @@ Campaign load_campaign(const std::filesystem::path& path) {
   const auto resolve_settings = [&](const std::string& experiment) {
     return ex::resolve_parameters(experiment, parameter_set(c.settings_for(experiment)));
   };
+  const auto has_parameter = [](const ex::ResolvedParameters& parameters, const std::string& key) {
+    const auto& specs = parameters.specs();
+    return std::any_of(specs.begin(), specs.end(), [&](const ex::ParameterSpec& spec) { return spec.key == key; });
+  };
   const auto note_once = [&](const std::string& note) {
     if (std::find(c.input_notes.begin(), c.input_notes.end(), note) == c.input_notes.end()) c.input_notes.push_back(note);
   };
@@ -96,8 +106,7 @@ Campaign load_campaign(const std::filesystem::path& path) {
     for (const auto* record : found)
       if (!chosen && valued(record)) chosen = record, why = "none was measured at the simulated conditions: the first with a value";
     if (!chosen) chosen = found.front(), why = "the first";
-    std::string at;
-    for (const auto& [key, value] : chosen->conditions) at += fmt::format("{}{} = {}", at.empty() ? "" : ", ", key, ex::format_value(value));
+    const std::string at = conditions_text(*chosen);
     note_once(fmt::format("the measurement file {} has {} records of {} of {}; the campaign uses the one {}({})",
                                         c.measurements.string(), found.size(), observable, experiment,
                                         at.empty() ? "without conditions " : "at " + at + " ", why));
@@ -116,10 +125,8 @@ Campaign load_campaign(const std::filesystem::path& path) {
   // has no parameter for (not compared: a misspelt key, or a condition the simulation lacks).
   const auto compare_conditions = [&](const ex::ObservableRecord& record, const std::string& observable) {
     const ex::ResolvedParameters simulated = resolve_settings(record.experiment);
-    const auto& specs = simulated.specs();
     for (const auto& [key, measured_value] : record.conditions) {
-      const std::string& name = key;  // clang before 16 cannot capture a structured binding
-      if (std::none_of(specs.begin(), specs.end(), [&](const ex::ParameterSpec& spec) { return spec.key == name; })) {
+      if (!has_parameter(simulated, key)) {
         note_once(fmt::format("{} of {} was measured at {} = {}, which is not a parameter of {}, so that condition is not compared "
                               "(`tilth experiment {} --help` lists its parameters)",
                               observable, record.experiment, key, ex::format_value(measured_value), record.experiment,
@@ -205,6 +212,7 @@ Campaign load_campaign(const std::filesystem::path& path) {
     s.emplace_back(parameter, fmt::format("{}", at));
     return ex::resolve_parameters(experiment, parameter_set(s));
   };
+  const ex::ResolvedParameters target_parameters = resolve_settings(c.target.experiment);
   for (std::size_t i = 0; i < factors.size(); ++i) {
     const YAML::Node f = factors[i];
     const std::string key = fmt::format("factors[{}]", i);
@@ -215,14 +223,10 @@ Campaign load_campaign(const std::filesystem::path& path) {
     factor.low = r.number(f, key, "low");
     factor.high = r.number(f, key, "high");
     if (!(factor.low < factor.high)) r.fail(f, key, "low must be below high");
-    {
-      const ex::ResolvedParameters simulated = resolve_settings(c.target.experiment);
-      const auto& specs = simulated.specs();
-      if (std::none_of(specs.begin(), specs.end(), [&](const ex::ParameterSpec& spec) { return spec.key == factor.parameter; }))
-        r.fail(f["parameter"], key + ".parameter",
-               fmt::format("{} has no parameter '{}' (`tilth experiment {} --help` lists them)", c.target.experiment, factor.parameter,
-                           c.target.experiment));
-    }
+    if (!has_parameter(target_parameters, factor.parameter))
+      r.fail(f["parameter"], key + ".parameter",
+             fmt::format("{} has no parameter '{}' (`tilth experiment {} --help` lists them)", c.target.experiment, factor.parameter,
+                         c.target.experiment));
     // A factor's value replaces a fixed setting of the same key in every run, so both cannot hold.
     for (const auto& [experiment, fixed] : c.settings)
       for (const auto& [setting, value] : fixed)
@@ -254,9 +258,9 @@ Campaign load_campaign(const std::filesystem::path& path) {
   }
   // Symbols are the response models' term names (A, AB, A2): identifiers, checked now rather
   // than at the first fit, after the screening's runs.
+  std::vector<FactorRange> ranges;
+  for (const auto& f : c.factors) ranges.push_back({f.symbol, f.low, f.high});
   {
-    std::vector<FactorRange> ranges;
-    for (const auto& f : c.factors) ranges.push_back({f.symbol, f.low, f.high});
     try {
       validate_factors(ranges);
     } catch (const std::exception& e) {
@@ -305,8 +309,6 @@ Campaign load_campaign(const std::filesystem::path& path) {
   // by the experiment (a lump wider than half its plate), which would stop the campaign after
   // the screening's other runs. The design is the one the screening runs (centre points too).
   {
-    std::vector<FactorRange> ranges;
-    for (const auto& f : c.factors) ranges.push_back({f.symbol, f.low, f.high});
     const int centre = c.screening_centre > 0 ? 1 : 0;  // the centre runs are alike
     const Eigen::MatrixXd runs = coded_to_actual(plackett_burman(static_cast<int>(c.factors.size()), c.screening_runs, centre).coded, ranges);
     for (Eigen::Index i = 0; i < runs.rows(); ++i) {

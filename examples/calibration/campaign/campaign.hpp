@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include "tilth/experiments/observable_file.hpp"
+
 namespace tilth::calibration::campaign {
 
 // Bad campaign input; what() is "FILE:LINE:COLUMN: KEY: what" (line 0 when unknown).
@@ -102,6 +104,10 @@ struct Campaign {
 // resolves, the measurement file exists and holds the target (with an sd) and the verified
 // observables. Throws CampaignError.
 [[nodiscard]] Campaign load_campaign(const std::filesystem::path& file);
+
+// A measured record's conditions as a reader writes them, "key = value, ..." ("" without any):
+// for the notes and messages of the campaign and the diagnosis.
+[[nodiscard]] std::string conditions_text(const tilth::experiments::ObservableRecord& record);
 
 // The embedded default (paper_small.yaml) and its measurement file, written into `directory`
 // so the output folder records what was run; returns the campaign file's path.

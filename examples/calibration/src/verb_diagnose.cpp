@@ -17,6 +17,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include "cli.hpp"
@@ -100,10 +101,9 @@ dx::DiagnosisOptions diagnosis_options(const cli::Arguments& args, const Simulat
   o.bootstrap = args.integer("bootstrap", 200, 0, 100000);
   if (const auto list = args.value("candidates")) {
     o.candidates = cli::split_list(*list);
-    for (std::size_t i = 0; i < o.candidates.size(); ++i)
-      if (std::find(o.candidates.begin(), o.candidates.begin() + static_cast<std::ptrdiff_t>(i), o.candidates[i]) !=
-          o.candidates.begin() + static_cast<std::ptrdiff_t>(i))
-        throw cli::UsageError(fmt::format("--candidates: '{}' is listed twice", o.candidates[i]));
+    std::set<std::string> named;
+    for (const auto& candidate : o.candidates)
+      if (!named.insert(candidate).second) throw cli::UsageError(fmt::format("--candidates: '{}' is listed twice", candidate));
   }
   if (!args.flag("quiet")) o.progress = [](const std::string& line) { fmt::print(stderr, "diagnose: {}\n", line); };
   return o;
@@ -164,9 +164,7 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
       std::vector<const dx::ObservableId*> matches;
       for (const auto& id : ids)
         if (id.experiment == record.experiment && id.observable == o.name && conditions_match(record, id.condition)) matches.push_back(&id);
-      std::string measured_at;
-      for (const auto& [key, value] : record.conditions)
-        measured_at += fmt::format("{}{} = {}", measured_at.empty() ? "" : ", ", key, ex::format_value(value));
+      const std::string measured_at = campaign::conditions_text(record);
       if (matches.empty()) {
         std::string simulated;
         for (const auto& id : ids)
