@@ -21,8 +21,9 @@ using namespace tilth::calibration::diagnosis;
 
 namespace {
 
-// Measurements of every stand-in observable from one run of `truth` at `point`, with noise of
-// `noise_fraction` x each observable's spread over the box (the twin generator's rule).
+// Measurements of every stand-in observable from one run of `truth` at `point` (its seed noise)
+// with an instrument's noise of the twin generator's sd added (its rule: a fraction of each
+// observable's spread over the box), as the measurement states it.
 std::vector<Measurement> measure(StandInSimulator& simulator, const ModelSpec& truth, const std::vector<double>& point, std::uint64_t seed) {
   TwinOptions options;
   options.seed = 5;
@@ -32,7 +33,8 @@ std::vector<Measurement> measure(StandInSimulator& simulator, const ModelSpec& t
   const Eigen::MatrixXd y = simulator.simulate(truth, x, seed, "truth").value;
   std::vector<Measurement> m;
   const auto ids = simulator.observables();
-  for (std::size_t k = 0; k < ids.size(); ++k) m.push_back({ids[k], y(0, static_cast<Eigen::Index>(k)), sd[k], 1});
+  SeededRandom instrument(seed ^ 0x5EEDULL);
+  for (std::size_t k = 0; k < ids.size(); ++k) m.push_back({ids[k], y(0, static_cast<Eigen::Index>(k)) + sd[k] * instrument.standard_normal(), sd[k], 1});
   return m;
 }
 
@@ -79,10 +81,12 @@ TEST_SUITE("diagnosis") {
     CHECK(d.gap.before <= d.gap.before_high);
     const auto parameters = simulator.calibration_parameters();
     // soil_restitution moves the stand-in's observables least and is poorly identified: only
-    // the other three are held to the truth.
+    // the other three are held to the truth, within 0.2 of the unit box (the measurements carry
+    // one run's seed noise and the instrument noise they state, 8 % of each observable's spread;
+    // 0.15 held while they carried the seed noise only).
     for (std::size_t j = 0; j + 1 < theta.size(); ++j) {
       INFO(parameters[j].name);
-      CHECK(std::fabs(parameters[j].to_unit(d.baseline.parameters[j]) - parameters[j].to_unit(theta[j])) < 0.15);
+      CHECK(std::fabs(parameters[j].to_unit(d.baseline.parameters[j]) - parameters[j].to_unit(theta[j])) < 0.2);
     }
     // History matching: the truth's own region is not ruled out.
     CHECK(d.history.front().subset == "all");
@@ -116,12 +120,18 @@ TEST_SUITE("diagnosis") {
       CHECK(d.gap.after_high >= d.gap.after_low);
       CHECK(d.gap.after >= d.gap.after_low);
       CHECK(d.gap.after <= d.gap.after_high);
+      // The shrinkage inside its own interval too (the replicates' held-out fits search as the
+      // estimate's did).
+      CHECK(d.gap.shrinkage >= d.gap.shrinkage_low);
+      CHECK(d.gap.shrinkage <= d.gap.shrinkage_high);
       // Base roughness shares the run-out and sliding-angle signature with steel friction (E),
       // which absorbs part of it: named, but its size and the held-out shrinkage are not held.
       if (effect.name == "base-roughness") continue;
       shrinkage.push_back(d.gap.shrinkage);
       CHECK(d.gap.shrinkage >= 0.3);
-      if (std::isfinite(p.off_value)) CHECK(std::fabs(p.to_unit(d.chosen.parameters.back()) - 0.8) < 0.25);
+      // The effect's size within 0.3 of the unit box (0.25 before the measurements carried their
+      // stated instrument noise; capillary, seen mostly through the sliding angle, moved most).
+      if (std::isfinite(p.off_value)) CHECK(std::fabs(p.to_unit(d.chosen.parameters.back()) - 0.8) < 0.3);
     }
     // The target is a median: the held-out gap halved or better.
     std::sort(shrinkage.begin(), shrinkage.end());
@@ -538,6 +548,7 @@ TEST_SUITE("diagnosis") {
     options.cases = 40;
     options.seed = 11;
     const auto sd = twin_measurement_sd(simulator, options);
+    double spread_ratio = 0.0;  // sum of (the repeats' sample variance / one repeat's total variance)
     // Mean square of (measured - noise-free truth) in units of one repeat's total sd.
     const auto mean_square_error = [&](const std::vector<TwinCase>& cases, int repeats) {
       double sum = 0.0;
@@ -550,7 +561,14 @@ TEST_SUITE("diagnosis") {
         for (std::size_t k = 0; k < ids.size(); ++k) {
           const auto& m = c.measurements[k];
           CHECK(m.repeats == repeats);
-          CHECK(m.sd == doctest::Approx(sd[k] / std::sqrt(static_cast<double>(repeats))));
+          if (repeats == 1) {
+            CHECK(m.sd == doctest::Approx(sd[k]));
+            CHECK_FALSE(m.sd_from_repeats);
+          } else {
+            // The sd a laboratory reports: that of the repeats, holding the truth's seed scatter.
+            CHECK(m.sd_from_repeats);
+            spread_ratio += m.sd * m.sd * repeats / (sd[k] * sd[k] + tau[k] * tau[k]);
+          }
           const double error = (m.value - exact(0, static_cast<Eigen::Index>(k))) / std::hypot(sd[k], tau[k]);
           sum += error * error;
           ++n;
@@ -567,5 +585,34 @@ TEST_SUITE("diagnosis") {
     const double one = mean_square_error(single, 1), four = mean_square_error(averaged, 4);
     CHECK(one == doctest::Approx(1.0).epsilon(0.3));
     CHECK(four == doctest::Approx(0.25).epsilon(0.3));
+    // ... and reported with the repeats' own spread: its variance about one repeat's (instrument
+    // and seed noise), 1 on average (sd of the mean about 0.04 over 40 x 13 draws of 3 dof).
+    CHECK(spread_ratio / static_cast<double>(averaged.size() * ids.size()) == doctest::Approx(1.0).epsilon(0.15));
+  }
+
+  TEST_CASE("an sd from the repeats holds the test's own scatter: the seed noise is added only to an instrument's sd") {
+    StandInSimulator simulator;
+    DiagnosisOptions options = quick();
+    options.bootstrap = 0;
+    EmulatorSet emulators(simulator, options);
+    auto instrument = measure(simulator, ModelSpec{}, {0.6, 0.035, 0.7, 0.4}, 77);
+    for (auto& m : instrument) m.repeats = 4;
+    auto from_repeats = instrument;
+    for (auto& m : from_repeats) m.sd_from_repeats = true;
+    const auto a = diagnose(emulators, instrument, options);
+    const auto b = diagnose(emulators, from_repeats, options);
+    const ModelEmulator& baseline = emulators.get(ModelSpec{});
+    const auto at = [&](const Fit& f) { return baseline.predict(Eigen::Map<const Eigen::VectorXd>(f.unit_point.data(), static_cast<Eigen::Index>(f.unit_point.size()))); };
+    const auto pa = at(a.baseline), pb = at(b.baseline);
+    for (std::size_t i = 0; i < instrument.size(); ++i) {
+      const auto c = static_cast<std::size_t>(a.measured_columns[i]);
+      const auto col = static_cast<Eigen::Index>(c);
+      const double s2 = instrument[i].sd * instrument[i].sd;
+      INFO(instrument[i].id.label());
+      REQUIRE(pa.noise(col) > 0.05 * s2);  // the seed noise is large enough to tell
+      CHECK(a.baseline.prediction_sd[c] * a.baseline.prediction_sd[c] == doctest::Approx(s2 + pa.variance(col) + pa.noise(col) / 4));
+      CHECK(b.baseline.prediction_sd[c] * b.baseline.prediction_sd[c] == doctest::Approx(s2 + pb.variance(col)));
+    }
+    CHECK(to_json(b).at("measurements").items("measurements").front().at("sd_from_repeats").as_bool());
   }
 }

@@ -81,6 +81,30 @@ endif()
 # has no meaning.
 set(quiet_dir "${WORK_DIR}-quiet")
 file(REMOVE_RECURSE "${quiet_dir}")
+# With repeats a case gives the sd of the repeats themselves, as a laboratory does, and the
+# diagnosis takes it as holding the truth's seed scatter (no seed noise added); a folder of the
+# seventeenth session or before (its twin.json without sd_of_repeats) wrote the instrument's sd
+# there, and is read so; generating into it again is refused.
+set(repeat_dir "${WORK_DIR}-repeats")
+file(REMOVE_RECURSE "${repeat_dir}")
+run_step(${PROGRAM} twin generate --simulator analytic --repeats 3 --cases 1 --seed 424242 --out "${repeat_dir}")
+run_step(${PROGRAM} twin diagnose "${repeat_dir}" --bootstrap 0 --no-confirm --quiet)
+file(READ "${repeat_dir}/case-001/diagnosis/diagnosis.json" repeat_diagnosis)
+if(NOT repeat_diagnosis MATCHES "\"sd_from_repeats\": true" OR repeat_diagnosis MATCHES "\"sd_from_repeats\": false"
+   OR NOT repeat_diagnosis MATCHES "seed noise is not added")
+  message(FATAL_ERROR "a twin's sd of its repeats was not taken as holding the seed scatter:\n${repeat_diagnosis}")
+endif()
+file(READ "${repeat_dir}/twin.json" repeat_setup)
+string(JSON older_setup REMOVE "${repeat_setup}" sd_of_repeats)
+file(WRITE "${repeat_dir}/twin.json" "${older_setup}")
+run_step(${PROGRAM} twin diagnose "${repeat_dir}" --bootstrap 0 --no-confirm --quiet)
+file(READ "${repeat_dir}/case-001/diagnosis/diagnosis.json" older_diagnosis)
+if(older_diagnosis MATCHES "\"sd_from_repeats\": true" OR NOT older_diagnosis MATCHES "give an instrument's sd")
+  message(FATAL_ERROR "an older twin folder's sd was taken as that of the repeats:\n${older_diagnosis}")
+endif()
+expect_refused("generating into an older twin folder with repeats" "differs in: sd_of_repeats"
+               ${PROGRAM} twin generate --simulator analytic --repeats 3 --cases 1 --seed 424242 --out "${repeat_dir}")
+file(REMOVE_RECURSE "${repeat_dir}")
 run_step(${PROGRAM} twin generate --simulator analytic --seed-noise 0.5 --cases 1 --seed 424242 --out "${quiet_dir}")
 file(READ "${quiet_dir}/twin.json" quiet_setup)
 string(JSON recorded GET "${quiet_setup}" seed_noise)

@@ -156,9 +156,11 @@ bool conditions_match(const ex::ObservableRecord& record, const std::string& con
 // record (conditions the group does not name are fixed by the suite's settings).
 std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::vector<dx::ObservableId>& ids,
                                                const std::vector<std::pair<std::string, double>>& assumed_sd,
-                                               const std::vector<std::string>& only, std::vector<std::string>& notes) {
+                                               const std::vector<std::string>& only, std::vector<std::string>& notes,
+                                               bool sd_of_repeats = true) {
   const ex::ObservableFile observed = ex::read_observable_file(file);
   std::vector<dx::Measurement> measurements;
+  int from_repeats = 0;
   for (const auto& record : observed.records)
     for (const auto& o : record.observables) {
       std::vector<const dx::ObservableId*> matches;
@@ -217,11 +219,22 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
                                        o.name, o.name));
       }
       if (m.repeats > 1 && std::isfinite(o.estimate.sd) && o.estimate.sd > 0.0) {
-        // The file's sd is that of the repeats; the reported value is their mean.
+        // The file's sd is that of the repeats (experiments.md), the reported value their mean;
+        // the repeats' scatter holds the test's own, so the seed noise is not added to it.
         m.sd = o.estimate.sd / std::sqrt(static_cast<double>(m.repeats));
+        m.sd_from_repeats = sd_of_repeats;
+        ++from_repeats;
       }
       measurements.push_back(m);
     }
+  if (from_repeats > 0)
+    notes.push_back(sd_of_repeats ? fmt::format("{}: {} measurement(s) give the sd of their n > 1 repeats: that spread holds the test's own "
+                                                "scatter, so the simulator's seed noise is not added to their variance (an instrument's sd, "
+                                                "with n = 1 or --sd, has it added)",
+                                                file.string(), from_repeats)
+                                  : fmt::format("{}: {} measurement(s) of n > 1 repeats give an instrument's sd (a twin folder of the "
+                                                "seventeenth session or before): the simulator's seed noise / n is added to their variance",
+                                                file.string(), from_repeats));
   return measurements;
 }
 
@@ -256,7 +269,11 @@ ex::ObservableFile measurement_file(const std::vector<dx::Measurement>& measurem
         record->conditions.emplace_back(item.substr(0, eq), ex::Value(value));
       }
     }
-    // The file states the sd of one repeat (read_measurements divides it by sqrt(n) again).
+    // The file states the sd of the repeats (read_measurements divides it by sqrt(n) again), so a
+    // measurement of several repeats is written only with an sd that came from them.
+    if (m.repeats > 1 && !m.sd_from_repeats)
+      throw InputError(fmt::format("{}: the mean of {} repeats with an instrument's sd cannot be written as an observable file's sd of the repeats",
+                                   m.id.label(), m.repeats));
     const double repeat_sd = m.repeats > 1 ? m.sd * std::sqrt(static_cast<double>(m.repeats)) : m.sd;
     record->observables.push_back({m.id.observable, {m.value, repeat_sd, m.repeats, m.lower_bound}, m.id.unit.empty() ? "1" : m.id.unit});
   }
@@ -306,6 +323,9 @@ struct TwinSetup {
   std::string simulator;
   std::string suite;  // path, for dem
   double seed_noise = 1.0;  // the stand-in's noise multiple, for analytic
+  // Whether the cases' sd of n > 1 repeats is the repeats' own (from the eighteenth session on);
+  // an older folder wrote the instrument's sd there.
+  bool sd_of_repeats = true;
 };
 
 json::Value read_json(const fs::path& file) {
@@ -323,7 +343,9 @@ TwinSetup read_setup(const fs::path& directory) {
   // A suite inside the twin folder is stored relative to it, so the folder can move (a clone).
   if (!suite.empty() && fs::path(suite).is_relative()) suite = (directory / suite).string();
   const double seed_noise = root.find("seed_noise") ? root.at("seed_noise").as_number("seed_noise") : 1.0;
-  return {root.at("simulator").as_string("simulator"), suite, seed_noise};
+  const int repeats = root.find("repeats") ? static_cast<int>(root.at("repeats").as_number("repeats")) : 1;
+  const bool sd_of_repeats = repeats <= 1 || (root.find("sd_of_repeats") && root.at("sd_of_repeats").as_bool("sd_of_repeats"));
+  return {root.at("simulator").as_string("simulator"), suite, seed_noise, sd_of_repeats};
 }
 
 int twin_generate(std::span<const std::string> raw) {
@@ -376,6 +398,8 @@ int twin_generate(std::span<const std::string> raw) {
     check(same("noise_fraction", options.noise_fraction, 0.08), "noise");
     check(same("noise_runs", options.noise_reference_runs, 16), "noise-runs");
     check(same("repeats", options.repeats, 1), "repeats");
+    // With repeats, an older folder's files hold the instrument's sd, a new one's the repeats' own.
+    check(options.repeats <= 1 || (earlier.find("sd_of_repeats") && earlier.at("sd_of_repeats").as_bool("sd_of_repeats")), "sd_of_repeats");
     check(simulator_kind != "analytic" || same("seed_noise", seed_noise_option(args), 1.0), "seed-noise");
     if (!differs.empty())
       throw InputError(fmt::format("{}: this folder holds another twin suite (its twin.json differs in: {}); generate into a new folder "
@@ -422,6 +446,7 @@ int twin_generate(std::span<const std::string> raw) {
   setup.set("noise_fraction", json::Value(options.noise_fraction));
   setup.set("repeats", json::Value(options.repeats));
   setup.set("noise_runs", json::Value(options.noise_reference_runs));
+  setup.set("sd_of_repeats", json::Value(true));
   json::Value noise = json::Value::object();
   const auto ids = session.simulator->observables();
   for (std::size_t k = 0; k < ids.size(); ++k) noise.set(ids[k].label(), json::Value(sd[k]));
@@ -490,7 +515,7 @@ int twin_diagnose(std::span<const std::string> raw) {
       continue;
     }
     std::vector<std::string> notes;
-    const auto measurements = read_measurements(folder / "measurements.yaml", ids, {}, {}, notes);
+    const auto measurements = read_measurements(folder / "measurements.yaml", ids, {}, {}, notes, setup.sd_of_repeats);
     const auto t0 = std::chrono::steady_clock::now();
     const auto d = run_diagnosis(emulators, measurements, options, !args.flag("no-confirm"), folder / "diagnosis", options.seed, notes);
     fmt::print("{}: {} ({:.1f} s)\n", folder.filename().string(), dx::verdict_label(d.verdict),

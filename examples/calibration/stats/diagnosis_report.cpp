@@ -75,6 +75,7 @@ json::Value to_json(const Diagnosis& d) {
     x.set("value", json::Value(m.value));
     x.set("sd", json::Value(m.sd));
     x.set("repeats", json::Value(m.repeats));
+    x.set("sd_from_repeats", json::Value(m.sd_from_repeats));
     x.set("unit", json::Value(m.id.unit));
     x.set("lower_bound", json::Value(m.lower_bound));
     measured.push_back(x);

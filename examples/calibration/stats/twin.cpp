@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 
 #include "tilth_calibrate/errors.hpp"
 #include "tilth_calibrate/quantiles.hpp"
@@ -131,17 +132,28 @@ std::vector<TwinCase> generate_twins(Simulator& simulator, const TwinOptions& op
       const auto column = static_cast<Eigen::Index>(k);
       // Each repeat gets its own measurement noise; a censored repeat is reported as the rig
       // reports it, at its limit without noise, and makes the mean a lower bound.
-      double sum = 0.0;
+      std::vector<double> reported;
       bool measured = sd[k] > 0.0, censored = false;
       for (int r = 0; r < repeats; ++r) {
         const double value = truth.value(r, column);
         const double e = noise.standard_normal();
         measured = measured && std::isfinite(value);
         censored = censored || truth.lower_bound(r, column);
-        sum += truth.lower_bound(r, column) ? value : value + sd[k] * e;
+        reported.push_back(truth.lower_bound(r, column) ? value : value + sd[k] * e);
       }
-      // Measurement::sd is that of the reported mean.
-      if (measured) twin.measurements.push_back({observables[k], sum / repeats, sd[k] / std::sqrt(static_cast<double>(repeats)), repeats, censored});
+      if (!measured) continue;
+      Measurement m{observables[k], std::accumulate(reported.begin(), reported.end(), 0.0) / repeats, sd[k], repeats, censored};
+      if (repeats > 1) {
+        // As a laboratory reports repeated tests: the sd of the repeats themselves, which holds
+        // the truth's own seed-to-seed scatter beside the instrument's (a spread of exactly 0,
+        // every repeat at the rig's limit, is reported as the instrument's sd).
+        double square_sum = 0.0;
+        for (const double x : reported) square_sum += (x - m.value) * (x - m.value);
+        const double spread = std::sqrt(square_sum / (repeats - 1));
+        m.sd = (spread > 0.0 ? spread : sd[k]) / std::sqrt(static_cast<double>(repeats));  // of the reported mean
+        m.sd_from_repeats = true;
+      }
+      twin.measurements.push_back(m);
     }
     cases.push_back(std::move(twin));
   }

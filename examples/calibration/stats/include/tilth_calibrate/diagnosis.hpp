@@ -18,6 +18,7 @@
 // and in the unit cube inside.
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -70,12 +71,19 @@ struct ObservableId {
 struct Measurement {
   ObservableId id;
   double value = 0.0;
-  double sd = 0.0;   // of the reported value (instrument and repeat error)
-  int repeats = 1;   // physical repeats averaged into value: the simulator's seed noise counts / repeats
+  double sd = 0.0;   // of the reported value
+  int repeats = 1;   // physical repeats averaged into value
   // Censored: the quantity exceeds `value` (the experiment reached its limit first, e.g. a lump
   // that has not slid at the plate's max_angle). It enters the likelihood as P(y > value) and
   // the residuals only where the prediction falls below it.
   bool lower_bound = false;
+  // Whether sd comes from the scatter of the repeats themselves (a file's sd with n > 1): it then
+  // already holds the test's own variation from specimen to specimen, the physical counterpart
+  // of the simulator's seed noise tau^2. An instrument's sd (n = 1, or one given with --sd) does
+  // not, and tau^2 / repeats is added for it.
+  bool sd_from_repeats = false;
+  // The share of one run's seed noise tau^2 that the reported value's variance holds beyond sd^2.
+  [[nodiscard]] double seed_noise_share() const { return sd_from_repeats ? 0.0 : 1.0 / std::max(1, repeats); }
 };
 
 // A model: the baseline plus zero, one or two effects of the catalog, in catalog order.
