@@ -590,7 +590,7 @@ TEST_SUITE("diagnosis") {
     CHECK(spread_ratio / static_cast<double>(averaged.size() * ids.size()) == doctest::Approx(1.0).epsilon(0.15));
   }
 
-  TEST_CASE("an sd from the repeats holds the test's own scatter: the seed noise is added only to an instrument's sd") {
+  TEST_CASE("an sd from the repeats holds the test's own scatter: the seed noise is added only to an instrument's sd, and floors the other") {
     StandInSimulator simulator;
     DiagnosisOptions options = quick();
     options.bootstrap = 0;
@@ -599,6 +599,9 @@ TEST_SUITE("diagnosis") {
     for (auto& m : instrument) m.repeats = 4;
     auto from_repeats = instrument;
     for (auto& m : from_repeats) m.sd_from_repeats = true;
+    // A spread from the repeats far below the seed noise (a few repeats that happened to agree)
+    // is floored at tau^2 / n.
+    from_repeats.front().sd *= 1e-3;
     const auto a = diagnose(emulators, instrument, options);
     const auto b = diagnose(emulators, from_repeats, options);
     const ModelEmulator& baseline = emulators.get(ModelSpec{});
@@ -611,7 +614,9 @@ TEST_SUITE("diagnosis") {
       INFO(instrument[i].id.label());
       REQUIRE(pa.noise(col) > 0.05 * s2);  // the seed noise is large enough to tell
       CHECK(a.baseline.prediction_sd[c] * a.baseline.prediction_sd[c] == doctest::Approx(s2 + pa.variance(col) + pa.noise(col) / 4));
-      CHECK(b.baseline.prediction_sd[c] * b.baseline.prediction_sd[c] == doctest::Approx(s2 + pb.variance(col)));
+      const double reported = std::max(from_repeats[i].sd * from_repeats[i].sd, pb.noise(col) / 4);
+      CHECK(b.baseline.prediction_sd[c] * b.baseline.prediction_sd[c] == doctest::Approx(reported + pb.variance(col)));
+      if (i == 0) CHECK(reported == pb.noise(col) / 4);
     }
     CHECK(to_json(b).at("measurements").items("measurements").front().at("sd_from_repeats").as_bool());
   }

@@ -229,8 +229,8 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
     }
   if (from_repeats > 0)
     notes.push_back(sd_of_repeats ? fmt::format("{}: {} measurement(s) give the sd of their n > 1 repeats: that spread holds the test's own "
-                                                "scatter, so the simulator's seed noise is not added to their variance (an instrument's sd, "
-                                                "with n = 1 or --sd, has it added)",
+                                                "scatter, so the simulator's seed noise is not added to their variance, only a floor of it "
+                                                "over n (an instrument's sd, with n = 1 or --sd, has it added)",
                                                 file.string(), from_repeats)
                                   : fmt::format("{}: {} measurement(s) of n > 1 repeats give an instrument's sd (a twin folder of the "
                                                 "seventeenth session or before): the simulator's seed noise / n is added to their variance",
@@ -504,10 +504,13 @@ int twin_diagnose(std::span<const std::string> raw) {
     if (entry.is_directory() && entry.path().filename().string().starts_with("case-")) folders.push_back(entry.path());
   std::sort(folders.begin(), folders.end());
   // A report is written whole at its case's end, so a diagnosis.json newer than the case's
-  // measurements is a finished diagnosis of them.
+  // measurements is a finished diagnosis of them; one of another method revision is redone, so a
+  // suite's cases are all diagnosed alike.
   const auto diagnosed = [](const fs::path& folder, const fs::path& report) {
-    return fs::exists(folder / report / "diagnosis.json") &&
-           fs::last_write_time(folder / report / "diagnosis.json") >= fs::last_write_time(folder / "measurements.yaml");
+    const fs::path file = folder / report / "diagnosis.json";
+    if (!fs::exists(file) || fs::last_write_time(file) < fs::last_write_time(folder / "measurements.yaml")) return false;
+    const json::Value* revision = read_json(file).find("method_revision");
+    return revision && revision->kind() == json::Value::Kind::number && revision->as_number("method_revision") == dx::method_revision;
   };
   for (const auto& folder : folders) {
     if (args.flag("resume") && diagnosed(folder, "diagnosis") && (!args.flag("ablation") || diagnosed(folder, "ablation"))) {

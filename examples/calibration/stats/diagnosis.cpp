@@ -96,11 +96,11 @@ double mean_above(double bound, double mean, double variance) {
   return std::max(bound, mean + sd * hazard);
 }
 
-// The variance of a measurement's residual against a prediction: the measurement's own s^2,
-// the emulator's variance v (0 against a real run), and the simulator's seed noise tau^2 in the
-// share the reported value does not already hold (Measurement::seed_noise_share).
-double residual_variance(double measurement_variance, double emulator_variance, double seed_noise, double seed_noise_share) {
-  return measurement_variance + emulator_variance + seed_noise * seed_noise_share;
+// The variance of a measurement's residual against a prediction: the reported value's own
+// (Measurement::reported_variance, given one run's seed noise tau^2) and the emulator's variance
+// v (0 against a real run).
+double residual_variance(const Measurement& measurement, double emulator_variance, double seed_noise) {
+  return measurement.reported_variance(seed_noise) + emulator_variance;
 }
 
 }  // namespace
@@ -360,24 +360,22 @@ const ModelEmulator& EmulatorSet::get(const ModelSpec& model) {
 
 namespace {
 
-// What one fit compares: the measured columns it uses, their values, variances and seed-noise shares.
+// What one fit compares: the measured columns it uses, their values and measurements.
 struct Target {
   std::vector<int> columns;  // simulator observable columns
-  Eigen::VectorXd value, sd2, seed_noise_share;
+  std::vector<const Measurement*> measured;
+  Eigen::VectorXd value;
   std::vector<bool> lower_bound;
 };
 
 Target target_of(const std::vector<Measurement>& measurements, const std::vector<int>& columns, const std::vector<std::size_t>& use) {
   Target t;
   t.value.resize(static_cast<Eigen::Index>(use.size()));
-  t.sd2.resize(t.value.size());
-  t.seed_noise_share.resize(t.value.size());
   for (std::size_t i = 0; i < use.size(); ++i) {
     const auto& m = measurements[use[i]];
     t.columns.push_back(columns[use[i]]);
     t.value(static_cast<Eigen::Index>(i)) = m.value;
-    t.sd2(static_cast<Eigen::Index>(i)) = m.sd * m.sd;
-    t.seed_noise_share(static_cast<Eigen::Index>(i)) = m.seed_noise_share();
+    t.measured.push_back(&m);
     t.lower_bound.push_back(m.lower_bound);
   }
   return t;
@@ -399,7 +397,7 @@ Evaluation evaluate(const ModelEmulator& emulator, const Target& target, const E
   for (Eigen::Index i = 0; i < e.mean.size(); ++i) {
     const bool bound = target.lower_bound[static_cast<std::size_t>(i)];
     const double value = target.value(i);
-    const double var = e.total_variance(i) = residual_variance(target.sd2(i), variance(i), noise(i), target.seed_noise_share(i));
+    const double var = e.total_variance(i) = residual_variance(*target.measured[static_cast<std::size_t>(i)], variance(i), noise(i));
     e.z(i) = standardised_residual(value, bound, e.mean(i), var);
     e.chi_square += e.z(i) * e.z(i);
     if (bound) {
@@ -690,8 +688,7 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
       for (std::size_t i = 0; i < measurements.size(); ++i) {
         if (problem.experiment_of[i] != e) continue;
         const auto c = static_cast<Eigen::Index>(problem.columns[i]);
-        const double var = residual_variance(measurements[i].sd * measurements[i].sd, prediction.variance(c), prediction.noise(c),
-                                             measurements[i].seed_noise_share());
+        const double var = residual_variance(measurements[i], prediction.variance(c), prediction.noise(c));
         fit.z[static_cast<std::size_t>(c)] = standardised_residual(measurements[i].value, measurements[i].lower_bound, prediction.mean(c), var);
         fit.prediction_sd[static_cast<std::size_t>(c)] = std::sqrt(var);
       }
@@ -942,10 +939,10 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
     // replicate's misfit (the point estimate then fell outside its own interval). The estimate
     // keeps the residuals r from the chosen model's predictions m, shrunk by one factor k so
     // that, summed in the fit's weights 1/V, the replicates' expected squared residuals equal the
-    // measured ones: k^2 sum r^2/V + sum n^2/V = sum r^2/V (k = 0 where the residuals are all
+    // measured ones: k^2 sum r^2/V + sum e^2/V = sum r^2/V (k = 0 where the residuals are all
     // noise). One pooled factor, as clipping each residual alone would bias a fit that is right.
-    // The noise n^2 of a reported value is its s^2 and the test's own scatter where s does not
-    // hold it (the simulator's seed noise in the measurement's share).
+    // The noise e^2 of a reported value is Measurement::reported_variance (s^2, and the test's own
+    // scatter where s does not hold it).
     const auto start_of = [](const Fit& f) { return Eigen::Map<const Eigen::VectorXd>(f.unit_point.data(), static_cast<Eigen::Index>(f.unit_point.size())); };
     const auto at_chosen = chosen_emulator.predict(start_of(d.chosen));
     std::vector<double> truth_estimate(d.measurements.size()), noise_sd(d.measurements.size());
@@ -953,7 +950,7 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
     for (std::size_t i = 0; i < d.measurements.size(); ++i) {
       const auto& m = d.measurements[i];
       const auto col = static_cast<std::size_t>(d.measured_columns[i]);
-      noise_sd[i] = std::sqrt(m.sd * m.sd + at_chosen.noise(static_cast<Eigen::Index>(col)) * m.seed_noise_share());
+      noise_sd[i] = std::sqrt(m.reported_variance(at_chosen.noise(static_cast<Eigen::Index>(col))));
       const double predicted = d.chosen.predicted[col], sd = d.chosen.prediction_sd[col];
       if (m.lower_bound || !std::isfinite(predicted) || !(sd > 0.0)) continue;
       const double miss = m.value - predicted;
@@ -975,14 +972,13 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
       }
       Problem p = problem;
       p.measurements = &replica;
-      p.starts = 1;
+      // Every fit of a replicate searches as the estimate's did (as many starts and samples) and
+      // from the estimate's point too: one local search from that point can stay in an optimum
+      // that the estimate's search left, and the interval then missed its own estimate (a DEM
+      // twin's shrinkage: 0.07 against [0.22, 0.34]).
       const Eigen::VectorXd s0 = start_of(d.baseline), s1 = start_of(d.chosen);
-      Fit f0 = fit_on(baseline, p, all_indices(replica.size()), seed + 1000 + b, &s0, 0);
-      Fit f1 = fit_on(chosen_emulator, p, all_indices(replica.size()), seed + 2000 + b, &s1, 0);
-      // The held-out fits search as the point estimate's did, from as many starts: one local
-      // search from the full fit's point can stay in an optimum that the estimate's search left,
-      // and the interval then missed its own estimate (a DEM twin: 0.07 against [0.22, 0.34]).
-      p.starts = problem.starts;
+      Fit f0 = fit_on(baseline, p, all_indices(replica.size()), seed + 1000 + b, &s0);
+      Fit f1 = fit_on(chosen_emulator, p, all_indices(replica.size()), seed + 2000 + b, &s1);
       held_out(baseline, p, f0, seed + 3000 + b);
       held_out(chosen_emulator, p, f1, seed + 4000 + b);
       before.push_back(f0.gap);
@@ -1031,7 +1027,7 @@ void confirm(EmulatorSet& emulators, Diagnosis& d, std::uint64_t seed) {
       // The run's own seed noise stands where the emulator's variance would: the run is one
       // draw around the mean the measurement is compared with, beside the measurement's noise.
       const double seed_noise = at.noise(static_cast<Eigen::Index>(col));
-      const double var = residual_variance(m.sd * m.sd, seed_noise, seed_noise, m.seed_noise_share());
+      const double var = residual_variance(m, seed_noise, seed_noise);
       // A simulated bound counts as a value (the run says only that the quantity lies above it).
       z[col] = standardised_residual(m.value, m.lower_bound, values[col], var);
       if (std::isfinite(z[col])) {

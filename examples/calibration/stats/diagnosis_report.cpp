@@ -64,6 +64,7 @@ std::string describe_verdict(const Verdict& v) {
 json::Value to_json(const Diagnosis& d) {
   json::Value root = json::Value::object();
   root.set("simulator", json::Value(d.simulator));
+  root.set("method_revision", json::Value(method_revision));
   root.set("input_notes", strings(d.input_notes));
   json::Value observables = json::Value::array();
   for (const auto& o : d.observables) observables.push_back(json::Value(o.label()));

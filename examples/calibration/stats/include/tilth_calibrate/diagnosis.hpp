@@ -79,11 +79,17 @@ struct Measurement {
   bool lower_bound = false;
   // Whether sd comes from the scatter of the repeats themselves (a file's sd with n > 1): it then
   // already holds the test's own variation from specimen to specimen, the physical counterpart
-  // of the simulator's seed noise tau^2. An instrument's sd (n = 1, or one given with --sd) does
-  // not, and tau^2 / repeats is added for it.
+  // of the simulator's seed noise tau^2. An instrument's sd (n = 1, or one given with --sd, the
+  // sd of the reported value) does not, and tau^2 / repeats is added for it.
   bool sd_from_repeats = false;
-  // The share of one run's seed noise tau^2 that the reported value's variance holds beyond sd^2.
-  [[nodiscard]] double seed_noise_share() const { return sd_from_repeats ? 0.0 : 1.0 / std::max(1, repeats); }
+  // The variance of the reported value about the simulator's mean at the truth, given one run's
+  // seed noise tau^2: s^2 + tau^2 / n for an instrument's sd; for an sd from the repeats s^2, but
+  // not below tau^2 / n (a variance from a few repeats is often far too small, n = 3 gives under a
+  // tenth of the true one one time in ten, and the test's scatter is what the simulator's is).
+  [[nodiscard]] double reported_variance(double seed_noise) const {
+    const double per_repeat = seed_noise / std::max(1, repeats);
+    return sd_from_repeats ? std::max(sd * sd, per_repeat) : sd * sd + per_repeat;
+  }
 };
 
 // A model: the baseline plus zero, one or two effects of the catalog, in catalog order.
@@ -238,7 +244,7 @@ struct Fit {
   int observables = 0;
   std::vector<double> z;           // per simulator observable; NaN where not measured; 0 for a bound the prediction exceeds
   std::vector<double> predicted;
-  std::vector<double> prediction_sd;  // sqrt(s^2 + v + tau^2 / repeats)
+  std::vector<double> prediction_sd;  // sqrt(v + Measurement::reported_variance(tau^2))
   double gap = 0.0;                   // G = sqrt(mean z^2) over the measured observables
   double held_out_gap = 0.0;          // G of the observables each predicted with its group held out
   std::vector<double> held_out_z;     // per simulator observable
@@ -362,6 +368,10 @@ class EmulatorSet {
 // observables replace the emulators' in `confirmed` (z with the simulator's seed noise kept,
 // the emulator variance dropped).
 void confirm(EmulatorSet& emulators, Diagnosis& diagnosis, std::uint64_t seed);
+
+// The diagnosis method's revision, raised whenever a change makes the same data diagnose
+// differently; diagnosis.json records it, and twin diagnose --resume redoes a case of another.
+inline constexpr int method_revision = 1;  // 1: the eighteenth session's (sd of repeats, bootstrap searches)
 
 [[nodiscard]] json::Value to_json(const Diagnosis& diagnosis);
 // The verdict of a diagnosis.json (for scoring twins).
