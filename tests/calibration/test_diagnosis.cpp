@@ -616,7 +616,7 @@ TEST_SUITE("diagnosis") {
       CHECK(a.baseline.prediction_sd[c] * a.baseline.prediction_sd[c] == doctest::Approx(s2 + pa.variance(col) + pa.noise(col) / 4));
       const double reported = std::max(from_repeats[i].sd * from_repeats[i].sd, pb.noise(col) / 4);
       CHECK(b.baseline.prediction_sd[c] * b.baseline.prediction_sd[c] == doctest::Approx(reported + pb.variance(col)));
-      if (i == 0) CHECK(reported == pb.noise(col) / 4);
+      if (i == 0) REQUIRE(reported == pb.noise(col) / 4);  // the floor is what this row tests
     }
     CHECK(to_json(b).at("measurements").items("measurements").front().at("sd_from_repeats").as_bool());
   }

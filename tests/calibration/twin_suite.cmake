@@ -24,9 +24,10 @@ endif()
 if(NOT EXISTS "${WORK_DIR}/case-002/diagnosis/diagnosis.json")
   message(FATAL_ERROR "twin diagnose --resume did not diagnose the case without a diagnosis")
 endif()
-# A case diagnosed by another method revision is diagnosed again, so a suite's cases agree.
+# A case diagnosed by another method revision (here: before revisions were recorded) is
+# diagnosed again, so a suite's cases agree.
 file(READ "${WORK_DIR}/case-003/diagnosis/diagnosis.json" older_json)
-string(JSON older_json SET "${older_json}" method_revision 0)
+string(JSON older_json REMOVE "${older_json}" method_revision)
 file(WRITE "${WORK_DIR}/case-003/diagnosis/diagnosis.json" "${older_json}")
 file(WRITE "${WORK_DIR}/case-003/diagnosis/report.md" "of an older method\n")
 run_step(${PROGRAM} twin diagnose "${WORK_DIR}" --ablation --bootstrap 30 --quiet --resume)
@@ -99,7 +100,18 @@ file(REMOVE_RECURSE "${quiet_dir}")
 set(repeat_dir "${WORK_DIR}-repeats")
 file(REMOVE_RECURSE "${repeat_dir}")
 run_step(${PROGRAM} twin generate --simulator analytic --repeats 3 --cases 1 --seed 424242 --out "${repeat_dir}")
-run_step(${PROGRAM} twin diagnose "${repeat_dir}" --bootstrap 0 --no-confirm --quiet)
+run_step(${PROGRAM} twin diagnose "${repeat_dir}" --ablation --bootstrap 0 --no-confirm --quiet)
+# An ablation of another method revision is removed by a --resume without --ablation (it would
+# be scored beside the current diagnosis), the current diagnosis kept.
+file(READ "${repeat_dir}/case-001/ablation/diagnosis.json" ablation_json)
+string(JSON ablation_json REMOVE "${ablation_json}" method_revision)
+file(WRITE "${repeat_dir}/case-001/ablation/diagnosis.json" "${ablation_json}")
+file(WRITE "${repeat_dir}/case-001/diagnosis/report.md" "kept by --resume\n")
+run_step(${PROGRAM} twin diagnose "${repeat_dir}" --bootstrap 0 --no-confirm --quiet --resume)
+file(READ "${repeat_dir}/case-001/diagnosis/report.md" kept)
+if(EXISTS "${repeat_dir}/case-001/ablation" OR NOT kept STREQUAL "kept by --resume\n")
+  message(FATAL_ERROR "twin diagnose --resume kept an ablation of another method revision, or redid a current diagnosis")
+endif()
 file(READ "${repeat_dir}/case-001/diagnosis/diagnosis.json" repeat_diagnosis)
 if(NOT repeat_diagnosis MATCHES "\"sd_from_repeats\": true" OR repeat_diagnosis MATCHES "\"sd_from_repeats\": false"
    OR NOT repeat_diagnosis MATCHES "seed noise is not added")

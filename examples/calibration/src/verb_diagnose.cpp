@@ -220,7 +220,8 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
       }
       if (m.repeats > 1 && std::isfinite(o.estimate.sd) && o.estimate.sd > 0.0) {
         // The file's sd is that of the repeats (experiments.md), the reported value their mean;
-        // the repeats' scatter holds the test's own, so the seed noise is not added to it.
+        // the repeats' scatter holds the test's own, so the seed noise is not added to it (only
+        // a floor of it, Measurement::reported_variance).
         m.sd = o.estimate.sd / std::sqrt(static_cast<double>(m.repeats));
         m.sd_from_repeats = sd_of_repeats;
         ++from_repeats;
@@ -504,15 +505,25 @@ int twin_diagnose(std::span<const std::string> raw) {
     if (entry.is_directory() && entry.path().filename().string().starts_with("case-")) folders.push_back(entry.path());
   std::sort(folders.begin(), folders.end());
   // A report is written whole at its case's end, so a diagnosis.json newer than the case's
-  // measurements is a finished diagnosis of them; one of another method revision is redone, so a
-  // suite's cases are all diagnosed alike.
+  // measurements is a finished diagnosis of them; one of another method revision (or none, or
+  // unreadable) is redone, so a suite's cases are all diagnosed alike.
   const auto diagnosed = [](const fs::path& folder, const fs::path& report) {
     const fs::path file = folder / report / "diagnosis.json";
     if (!fs::exists(file) || fs::last_write_time(file) < fs::last_write_time(folder / "measurements.yaml")) return false;
-    const json::Value* revision = read_json(file).find("method_revision");
-    return revision && revision->kind() == json::Value::Kind::number && revision->as_number("method_revision") == dx::method_revision;
+    try {
+      const json::Value* revision = read_json(file).find("method_revision");
+      return revision && revision->kind() == json::Value::Kind::number && revision->as_number("method_revision") == dx::method_revision;
+    } catch (const std::exception&) {
+      return false;
+    }
   };
   for (const auto& folder : folders) {
+    // An ablation of another revision (or older than the measurements), not redone without
+    // --ablation, would be scored beside this revision's diagnosis.
+    if (!args.flag("ablation") && fs::exists(folder / "ablation") && !diagnosed(folder, "ablation")) {
+      fs::remove_all(folder / "ablation");
+      fmt::print("{}: its ablation was of another method revision: removed (diagnose with --ablation to redo it)\n", folder.filename().string());
+    }
     if (args.flag("resume") && diagnosed(folder, "diagnosis") && (!args.flag("ablation") || diagnosed(folder, "ablation"))) {
       fmt::print("{}: diagnosed before (kept)\n", folder.filename().string());
       continue;
