@@ -336,6 +336,15 @@ json::Value read_json(const fs::path& file) {
   return json::parse(text, file.string());
 }
 
+// Whether a twin.json's measurement files give the sd of their repeats (the eighteenth session
+// on) or, written before, the instrument's sd; without repeats the two are the same.
+bool holds_sd_of_repeats(const json::Value& twin) {
+  const json::Value* repeats = twin.find("repeats");
+  if (!repeats || repeats->as_number("repeats") <= 1) return true;
+  const json::Value* flag = twin.find("sd_of_repeats");
+  return flag && flag->as_bool("sd_of_repeats");
+}
+
 TwinSetup read_setup(const fs::path& directory) {
   const auto file = directory / "twin.json";
   if (!fs::exists(file)) throw InputError(fmt::format("{}: not a twin folder (no twin.json; make one with twin generate)", directory.string()));
@@ -344,9 +353,7 @@ TwinSetup read_setup(const fs::path& directory) {
   // A suite inside the twin folder is stored relative to it, so the folder can move (a clone).
   if (!suite.empty() && fs::path(suite).is_relative()) suite = (directory / suite).string();
   const double seed_noise = root.find("seed_noise") ? root.at("seed_noise").as_number("seed_noise") : 1.0;
-  const int repeats = root.find("repeats") ? static_cast<int>(root.at("repeats").as_number("repeats")) : 1;
-  const bool sd_of_repeats = repeats <= 1 || (root.find("sd_of_repeats") && root.at("sd_of_repeats").as_bool("sd_of_repeats"));
-  return {root.at("simulator").as_string("simulator"), suite, seed_noise, sd_of_repeats};
+  return {root.at("simulator").as_string("simulator"), suite, seed_noise, holds_sd_of_repeats(root)};
 }
 
 int twin_generate(std::span<const std::string> raw) {
@@ -400,7 +407,7 @@ int twin_generate(std::span<const std::string> raw) {
     check(same("noise_runs", options.noise_reference_runs, 16), "noise-runs");
     check(same("repeats", options.repeats, 1), "repeats");
     // With repeats, an older folder's files hold the instrument's sd, a new one's the repeats' own.
-    check(options.repeats <= 1 || (earlier.find("sd_of_repeats") && earlier.at("sd_of_repeats").as_bool("sd_of_repeats")), "sd_of_repeats");
+    check(options.repeats <= 1 || holds_sd_of_repeats(earlier), "sd_of_repeats");
     check(simulator_kind != "analytic" || same("seed_noise", seed_noise_option(args), 1.0), "seed-noise");
     if (!differs.empty())
       throw InputError(fmt::format("{}: this folder holds another twin suite (its twin.json differs in: {}); generate into a new folder "
@@ -520,11 +527,12 @@ int twin_diagnose(std::span<const std::string> raw) {
   for (const auto& folder : folders) {
     // An ablation of another revision (or older than the measurements), not redone without
     // --ablation, would be scored beside this revision's diagnosis.
-    if (!args.flag("ablation") && fs::exists(folder / "ablation") && !diagnosed(folder, "ablation")) {
+    const bool ablation_current = diagnosed(folder, "ablation");
+    if (!args.flag("ablation") && fs::exists(folder / "ablation") && !ablation_current) {
       fs::remove_all(folder / "ablation");
       fmt::print("{}: its ablation was of another method revision: removed (diagnose with --ablation to redo it)\n", folder.filename().string());
     }
-    if (args.flag("resume") && diagnosed(folder, "diagnosis") && (!args.flag("ablation") || diagnosed(folder, "ablation"))) {
+    if (args.flag("resume") && diagnosed(folder, "diagnosis") && (!args.flag("ablation") || ablation_current)) {
       fmt::print("{}: diagnosed before (kept)\n", folder.filename().string());
       continue;
     }
