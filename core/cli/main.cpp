@@ -8,12 +8,12 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <vector>
 
 #include "arguments.hpp"
 #include "tilth/error.hpp"
+#include "tilth/observers.hpp"
 #include "tilth/scene.hpp"
 
 #ifdef TILTH_HAVE_EXPERIMENTS
@@ -65,18 +65,17 @@ int run_command(const std::vector<std::string>& args) {
   const tilth::RunResult result = simulation.run(scene.stop);
 
   const auto& particles = simulation.particles();
-  std::ofstream summary(out / "summary.yaml");
-  summary << fmt::format(
+  std::string summary = fmt::format(
       "# tilth run summary\nscene: {}\nseed: {}\nthreads: {}\nstop_reason: {}\nsteps: {}\ntime_step_s: {:.9g}\nsimulated_time_s: {:.9g}\n"
       "wall_time_s: {:.6g}\nparticle_steps_per_second: {:.6g}\nparticles: {}\ncontacts: {}\nmean_coordination: {:.6g}\n"
       "final_kinetic_energy_J: {:.9g}\nmax_speed_m_s: {:.9g}\nneighbour_rebuilds: {}\n",
       fs::absolute(scene_file).string(), scene.seed, simulation.settings().threads, result.stop_reason, result.steps, simulation.time_step(), result.simulated_time,
       result.wall_seconds, result.particle_steps_per_second, particles.size(), simulation.contact_count(), simulation.mean_coordination(),
       particles.kinetic_energy(), particles.max_speed(), simulation.neighbour_rebuilds());
-  summary << "geometry:\n";
+  summary += "geometry:\n";
   for (const auto& body : simulation.geometry())
-    summary << fmt::format("  - {{name: {}, force_N: [{:.9g}, {:.9g}, {:.9g}]}}\n", body.name, body.force.x(), body.force.y(), body.force.z());
-  if (!summary) throw tilth::Error(fmt::format("writing {} failed", (out / "summary.yaml").string()));
+    summary += fmt::format("  - {{name: {}, force_N: [{:.9g}, {:.9g}, {:.9g}]}}\n", body.name, body.force.x(), body.force.y(), body.force.z());
+  tilth::write_atomically(out / "summary.yaml", summary);
   fmt::print(stderr, "tilth: {} steps, {:.4f} s simulated in {:.2f} s wall ({:.3g} particle-steps/s); stopped by {}; wrote {}\n",
              result.steps, result.simulated_time, result.wall_seconds, result.particle_steps_per_second, result.stop_reason, out.string());
   return 0;

@@ -176,7 +176,8 @@ class Insertion final : public abi::ParticleSource {
     for (std::size_t k = 0; k < existing.count; ++k) {
       const Vec3 p(existing.position[3 * k], existing.position[3 * k + 1], existing.position[3 * k + 2]);
       const double reach = existing.radius[k] + cell_size_;
-      if (((p.array() + reach) < lower.array()).any() || ((p.array() - reach) > upper.array()).any()) continue;
+      // A non-finite position (a blown-up run, which the simulation stops) has no cell.
+      if (!p.allFinite() || ((p.array() + reach) < lower.array()).any() || ((p.array() - reach) > upper.array()).any()) continue;
       max_existing_radius_ = std::max(max_existing_radius_, existing.radius[k]);
       cells_[key(p)].push_back(k);
     }

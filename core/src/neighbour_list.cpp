@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: MIT
 #include "tilth/neighbour_list.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <utility>
 
+#include "tilth/error.hpp"
 #include "vector_growth.hpp"
 
 namespace tilth {
@@ -16,6 +19,10 @@ void NeighbourList::bin(const std::vector<Vec3>& position, const std::vector<dou
   Vec3 lower = position[0], upper = position[0];
   double max_radius = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
+    // A NaN or infinite coordinate has no cell (the cast to an index would be undefined).
+    if (!position[k].allFinite())
+      throw Error(fmt::format("neighbour list: particle slot {} has a non-finite position ({}, {}, {})", k, position[k].x(),
+                              position[k].y(), position[k].z()));
     lower = lower.cwiseMin(position[k]);
     upper = upper.cwiseMax(position[k]);
     max_radius = std::max(max_radius, radius[k]);

@@ -11,19 +11,24 @@ namespace tilth {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// Writes `text` to `file` through a temporary and a rename, so a reader never sees half a file.
 void write_atomically(const fs::path& file, const std::string& text) {
   const fs::path temporary = file.string() + ".part";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(fmt::format("cannot write {}", temporary.string()));
-    out << text;
-    if (!out) throw Error(fmt::format("writing {} failed", temporary.string()));
+  std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+  if (!out) throw Error(fmt::format("cannot write {}", temporary.string()));
+  out << text;
+  // The last of the text reaches the file only at close: check after it, before the rename
+  // puts a possibly truncated file in place of a good one.
+  out.close();
+  std::error_code ec;
+  if (!out) {
+    fs::remove(temporary, ec);
+    throw Error(fmt::format("writing {} failed (disk full?); {} is left as it was", temporary.string(), file.string()));
   }
-  fs::rename(temporary, file);
+  fs::rename(temporary, file, ec);
+  if (ec) throw Error(fmt::format("cannot rename {} to {}: {}", temporary.string(), file.string(), ec.message()));
 }
+
+namespace {
 
 std::string pvd(const std::vector<double>& times, const char* prefix) {
   std::string text = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n";
@@ -129,7 +134,8 @@ void GeometryForceWriter::on_start(const Simulation& simulation) {
   if (file_.has_parent_path()) fs::create_directories(file_.parent_path());
   out_.open(file_, std::ios::trunc);
   if (!out_) throw Error(fmt::format("cannot write {}", file_.string()));
-  out_ << "time_s,geometry,fx_N,fy_N,fz_N,tx_Nm,ty_Nm,tz_Nm,x_m,y_m,z_m\n";
+  out_ << "time_s,geometry,fx_N,fy_N,fz_N,tx_Nm,ty_Nm,tz_Nm,x_m,y_m,z_m\n" << std::flush;
+  if (!out_) throw Error(fmt::format("writing {} failed (disk full?)", file_.string()));
   next_time_ = simulation.time();
 }
 
@@ -141,6 +147,7 @@ void GeometryForceWriter::on_step(const Simulation& simulation) {
                         body.force.x(), body.force.y(), body.force.z(), body.torque.x(), body.torque.y(), body.torque.z(),
                         body.position.x(), body.position.y(), body.position.z());
   out_.flush();
+  if (!out_) throw Error(fmt::format("writing {} failed (disk full?)", file_.string()));
 }
 
 ProgressReporter::ProgressReporter(std::optional<double> end_time_s, std::FILE* stream) : end_time_(end_time_s), stream_(stream) {}

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "tilth/particles.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
 
 namespace tilth {
@@ -58,8 +60,13 @@ double ParticleStore::kinetic_energy() const {
 }
 
 double ParticleStore::max_speed() const {
+  // NaN if any speed is (std::max would skip it): a blown-up run is not at rest.
   double fastest = 0.0;
-  for (const auto& v : velocity) fastest = std::max(fastest, v.squaredNorm());
+  for (const auto& v : velocity) {
+    const double speed_sq = v.squaredNorm();
+    if (std::isnan(speed_sq)) return speed_sq;
+    fastest = std::max(fastest, speed_sq);
+  }
   return std::sqrt(fastest);
 }
 

@@ -8,8 +8,11 @@
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <optional>
+
+#include <dlfcn.h>
 
 #include "builtins.hpp"
 #include "tilth/error.hpp"
@@ -85,6 +88,7 @@ class PluginHost::Staging final : public abi::Registry {
       staged.emplace(name, Entry<Factory>{&factory, plugin_});
       return abi::Status::ok;
     } catch (...) {
+      conflict_ = fmt::format("registering a {} failed (out of memory?)", what);
       return abi::Status::failed;
     }
   }
@@ -111,6 +115,24 @@ PluginHost::~PluginHost() = default;
 void PluginHost::load(const fs::path& file) { load_file(file, false, nullptr); }
 
 namespace {
+
+// A plugin's message, cut at the buffer's end should the plugin not have ended it.
+std::string message_text(std::array<char, 1024>& message) {
+  message.back() = '\0';
+  return {message.data()};
+}
+
+// The dynamic loader's reason for refusing `file` (Boost.DLL reports only "Bad file
+// descriptor"): dlerror() of the failed load, or of a second try should Boost have read it.
+std::string loader_reason(const fs::path& file) {
+  if (const char* reason = ::dlerror(); reason != nullptr) return reason;
+  if (void* handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL); handle != nullptr) {
+    ::dlclose(handle);
+    return "the loader refused it once, then loaded it";
+  }
+  const char* reason = ::dlerror();
+  return reason != nullptr ? reason : "the loader gave no reason";
+}
 
 bool starts_with_elf_magic(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -144,7 +166,7 @@ bool PluginHost::load_file(const fs::path& file, bool from_search, std::string* 
   boost::dll::shared_library library;
   boost::dll::fs::error_code load_error;
   library.load(canonical, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local, load_error);
-  if (load_error) return fail(fmt::format("cannot be loaded as a shared object: {}", load_error.message()));
+  if (load_error) return fail(fmt::format("cannot be loaded as a shared object: {}", loader_reason(canonical)));
   if (!library.has(abi::descriptor_symbol))
     return fail(fmt::format("not a tilth plugin: it exports no '{}' (declare one with TILTH_PLUGIN)", abi::descriptor_symbol));
 
@@ -180,9 +202,12 @@ bool PluginHost::load_file(const fs::path& file, bool from_search, std::string* 
   Staging staging(*this, plugin);
   std::array<char, 1024> message{};
   const abi::Status status = descriptor->register_plugin(staging, abi::MessageBuffer{message.data(), message.size()});
-  if (status != abi::Status::ok) {
+  // A clash fails the whole load even when the plugin ignored the refusal and returned ok:
+  // committing the rest would give a half-registered plugin.
+  if (status != abi::Status::ok || !staging.conflict().empty()) {
+    const std::string text = message_text(message);
     const std::string reason = !staging.conflict().empty() ? staging.conflict()
-                               : message[0] != '\0'        ? std::string(message.data())
+                               : !text.empty()             ? text
                                                            : std::string("its registration failed");
     return fail(reason);
   }
@@ -267,8 +292,9 @@ std::shared_ptr<Product> adopt(Product* product, const Factory* factory, std::sh
   return std::shared_ptr<Product>(product, [factory, plugin = std::move(plugin)](Product* p) { factory->destroy(p); });
 }
 
-std::string message_or(const std::array<char, 1024>& message, const char* fallback) {
-  return message[0] != '\0' ? std::string(message.data()) : std::string(fallback);
+std::string message_or(std::array<char, 1024>& message, const char* fallback) {
+  std::string text = message_text(message);
+  return !text.empty() ? text : std::string(fallback);
 }
 
 }  // namespace

@@ -4,12 +4,17 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <memory>
 #include <numbers>
 #include <set>
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include "tilth/error.hpp"
 #include "tilth/insertion.hpp"
@@ -23,17 +28,56 @@ namespace {
 
 constexpr double infinity = std::numeric_limits<double>::infinity();
 
+// Where the nodes came from: the scene file, and the `--set` overrides that replaced parts of
+// it (by key path, in the readers' `a.b[0].c` form), so that messages about an overridden
+// value name the override instead of a position in the file.
+class Origin {
+ public:
+  explicit Origin(std::string file) : file_(std::move(file)) {}
+
+  void overridden(const std::string& path, const std::string& assignment) {
+    // A later override replaces whatever earlier ones set inside it.
+    std::erase_if(overrides_, [&](const auto& item) { return inside(item.first, path); });
+    overrides_[path] = assignment;
+  }
+  // The override that the value at `path` comes from, if any (the innermost one).
+  [[nodiscard]] const std::string* override_for(const std::string& path) const {
+    const std::string* found = nullptr;
+    std::size_t length = 0;
+    for (const auto& [prefix, assignment] : overrides_)
+      if (inside(path, prefix) && (found == nullptr || prefix.size() > length)) {
+        found = &assignment;
+        length = prefix.size();
+      }
+    return found;
+  }
+  // `file:line:column` of a mark, or the override `path` comes from.
+  [[nodiscard]] std::string where(const YAML::Mark& mark, const std::string& path) const {
+    if (const std::string* assignment = override_for(path)) return fmt::format("--set '{}'", *assignment);
+    return mark.is_null() ? file_ : fmt::format("{}:{}:{}", file_, mark.line + 1, mark.column + 1);
+  }
+
+ private:
+  static bool inside(const std::string& path, const std::string& prefix) {
+    if (prefix.empty()) return true;
+    return path.starts_with(prefix) && (path.size() == prefix.size() || path[prefix.size()] == '.' || path[prefix.size()] == '[');
+  }
+  std::string file_;
+  std::map<std::string, std::string> overrides_;
+};
+
 // A YAML node with the path and position it came from, for messages; `finish()` refuses keys
-// nobody read.
+// nobody read. A mapping is checked as it is taken up: every key must be plain text, given once.
 class Reader {
  public:
-  Reader(YAML::Node node, std::string file, std::string path) : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
-
-  [[noreturn]] void fail(const std::string& what) const {
-    const YAML::Mark mark = node_.Mark();
-    const std::string where = mark.is_null() ? file_ : fmt::format("{}:{}:{}", file_, mark.line + 1, mark.column + 1);
-    throw SceneError(fmt::format("{}: key '{}': {}", where, path_.empty() ? std::string("(top level)") : path_, what));
+  Reader(YAML::Node node, std::shared_ptr<const Origin> origin, std::string path)
+      : node_(std::move(node)), origin_(std::move(origin)), path_(std::move(path)) {
+    if (node_.IsMap()) check_keys();
   }
+
+  [[noreturn]] void fail(const std::string& what) const { fail_at(node_.Mark(), path_, what); }
+  // `file:line:column`, or the `--set` override the node comes from.
+  [[nodiscard]] std::string position() const { return origin_->where(node_.Mark(), path_); }
   [[nodiscard]] const std::string& path() const { return path_; }
   [[nodiscard]] const YAML::Node& node() const { return node_; }
 
@@ -43,7 +87,7 @@ class Reader {
     used_.insert(key);
     YAML::Node value = node_[key];
     if (!value) fail(fmt::format("missing key '{}'", key));
-    return Reader(value, file_, join(key));
+    return Reader(value, origin_, join(key));
   }
   std::optional<Reader> optional(const std::string& key) {
     if (!node_.IsMap()) fail("expected a mapping");
@@ -53,7 +97,7 @@ class Reader {
   std::vector<Reader> items() {
     if (!node_.IsSequence()) fail("expected a list");
     std::vector<Reader> result;
-    for (std::size_t k = 0; k < node_.size(); ++k) result.emplace_back(node_[k], file_, fmt::format("{}[{}]", path_, k));
+    for (std::size_t k = 0; k < node_.size(); ++k) result.emplace_back(node_[k], origin_, fmt::format("{}[{}]", path_, k));
     return result;
   }
   std::vector<std::pair<std::string, Reader>> entries() {
@@ -62,7 +106,7 @@ class Reader {
     for (const auto& item : node_) {
       const auto key = item.first.as<std::string>();
       used_.insert(key);
-      result.emplace_back(key, Reader(item.second, file_, join(key)));
+      result.emplace_back(key, Reader(item.second, origin_, join(key)));
     }
     return result;
   }
@@ -101,7 +145,7 @@ class Reader {
   [[nodiscard]] Vec3 as_vec3() const {
     if (!node_.IsSequence() || node_.size() != 3) fail("expected a list of three numbers [x, y, z]");
     Vec3 v = Vec3::Zero();
-    for (int d = 0; d < 3; ++d) v[d] = Reader(node_[d], file_, fmt::format("{}[{}]", path_, d)).as_number();
+    for (int d = 0; d < 3; ++d) v[d] = Reader(node_[d], origin_, fmt::format("{}[{}]", path_, d)).as_number();
     return v;
   }
 
@@ -116,20 +160,39 @@ class Reader {
     if (!node_.IsMap()) return;
     for (const auto& item : node_) {
       const auto key = item.first.as<std::string>();
-      if (!used_.contains(key)) Reader(item.first, file_, join(key)).fail(fmt::format("unknown key (accepted here: {})", accepted));
+      if (!used_.contains(key)) Reader(item.first, origin_, join(key)).fail(fmt::format("unknown key (accepted here: {})", accepted));
     }
   }
 
  private:
   [[nodiscard]] std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  [[noreturn]] void fail_at(const YAML::Mark& mark, const std::string& path, const std::string& what) const {
+    throw SceneError(fmt::format("{}: key '{}': {}", origin_->where(mark, path), path.empty() ? std::string("(top level)") : path, what));
+  }
+  // yaml-cpp keeps every entry of a mapping whose key repeats, and `node[key]` would silently
+  // take one of them; a key that is a list or mapping cannot be looked up at all.
+  void check_keys() const {
+    std::map<std::string, YAML::Mark> seen;
+    for (const auto& item : node_) {
+      if (item.first.IsSequence() || item.first.IsMap()) fail_at(item.first.Mark(), path_, "a key must be plain text, not a list or mapping");
+      const auto key = item.first.as<std::string>();
+      const auto [first, inserted] = seen.emplace(key, item.first.Mark());
+      if (inserted) continue;
+      const YAML::Mark& mark = first->second;
+      const std::string path = join(key);
+      const bool from_file = origin_->override_for(path) == nullptr && !mark.is_null();
+      fail_at(item.first.Mark(), path, from_file ? fmt::format("given twice (first at line {}, column {})", mark.line + 1, mark.column + 1) : std::string("given twice"));
+    }
+  }
   YAML::Node node_;
-  std::string file_;
+  std::shared_ptr<const Origin> origin_;
   std::string path_;
   std::set<std::string> used_;
 };
 
-// Applies one `a.b.0.c=value` override to the tree.
-void apply_override(YAML::Node root, const std::string& assignment) {
+// Applies one `a.b.0.c=value` override to the tree; returns the key path it set, as the readers
+// spell it (`a.b[0].c`).
+std::string apply_override(YAML::Node root, const std::string& assignment) {
   const auto equals = assignment.find('=');
   if (equals == std::string::npos || equals == 0)
     throw SceneError(fmt::format("--set '{}': expected key.path=value", assignment));
@@ -144,6 +207,7 @@ void apply_override(YAML::Node root, const std::string& assignment) {
   std::stringstream stream(path);
   for (std::string key; std::getline(stream, key, '.');) keys.push_back(key);
   YAML::Node node = root;
+  std::string set_path;
   for (std::size_t k = 0; k < keys.size(); ++k) {
     const bool last = k + 1 == keys.size();
     if (node.IsSequence()) {
@@ -154,23 +218,26 @@ void apply_override(YAML::Node root, const std::string& assignment) {
         throw SceneError(fmt::format("--set '{}': '{}' must be a list index", assignment, keys[k]));
       }
       if (index >= node.size()) throw SceneError(fmt::format("--set '{}': index {} is beyond the list's {} items", assignment, index, node.size()));
+      set_path += fmt::format("[{}]", index);
       if (last) {
         node[index] = value;
-        return;
+        return set_path;
       }
       node.reset(node[index]);
     } else {
       if (!node.IsMap() && !node.IsNull() && node.IsDefined())
         throw SceneError(fmt::format("--set '{}': '{}' is not a mapping", assignment, fmt::join(keys.begin(), keys.begin() + static_cast<long>(k), ".")));
+      set_path += set_path.empty() ? keys[k] : "." + keys[k];
       if (last) {
         node[keys[k]] = value;
-        return;
+        return set_path;
       }
       YAML::Node next = node[keys[k]];
       if (!next) throw SceneError(fmt::format("--set '{}': the scene has no key '{}'", assignment, fmt::join(keys.begin(), keys.begin() + static_cast<long>(k) + 1, ".")));
       node.reset(next);
     }
   }
+  return set_path;
 }
 
 // Reads a `parameters:` mapping into the ABI form: numbers, booleans (as 0/1) and texts.
@@ -251,8 +318,9 @@ InsertionRegion read_region(Reader reader) {
 }
 
 Scene read_scene(YAML::Node root, const std::string& name, const fs::path& base, const SceneOptions& options) {
-  for (const auto& assignment : options.set) apply_override(root, assignment);
-  Reader top(root, name, "");
+  auto origin = std::make_shared<Origin>(name);
+  for (const auto& assignment : options.set) origin->overridden(apply_override(root, assignment), assignment);
+  Reader top(root, origin, "");
   if (!root.IsMap()) top.fail("a scene must be a mapping with keys materials, interactions, ...");
 
   Scene scene;
@@ -309,7 +377,11 @@ Scene read_scene(YAML::Node root, const std::string& name, const fs::path& base,
     if (material.poisson_ratio <= -1.0 || material.poisson_ratio >= 0.5)
       entry.child("poisson_ratio").fail(fmt::format("expected a number in (-1, 0.5), got {}", material.poisson_ratio));
     entry.finish("density, shear_modulus, poisson_ratio");
-    simulation.add_material(material);
+    try {
+      simulation.add_material(material);
+    } catch (const Error& error) {
+      entry.fail(error.what());
+    }
   }
   auto material_of = [&](Reader reader) {
     const std::string material_name = reader.as_text();
@@ -322,11 +394,16 @@ Scene read_scene(YAML::Node root, const std::string& name, const fs::path& base,
     }
   };
 
+  // Each pair once, in either order: a second entry would silently replace the first.
+  std::map<std::pair<MaterialId, MaterialId>, std::string> pairs_given;
   for (auto& entry : top.child("interactions").items()) {
     Reader pair = entry.child("materials");
     auto names = pair.items();
     if (names.size() != 2) pair.fail("expected two material names [a, b]");
     const MaterialId a = material_of(names[0]), b = material_of(names[1]);
+    const auto [given, inserted] = pairs_given.emplace(std::minmax(a, b), fmt::format("'{}' ({})", pair.path(), pair.position()));
+    if (!inserted)
+      pair.fail(fmt::format("the pair [{}, {}] is given twice, first at {}", names[0].as_text(), names[1].as_text(), given->second));
     Reader model = entry.child("model");
     const Parameters parameters = read_parameters(entry.optional("parameters"), base);
     try {

@@ -10,6 +10,7 @@
 #include <limits>
 #include <numbers>
 #include <sstream>
+#include <unordered_map>
 
 #include "builtins.hpp"
 #include "tilth/error.hpp"
@@ -21,13 +22,13 @@ namespace {
 
 constexpr double infinity = std::numeric_limits<double>::infinity();
 
-// Appends a contact unless one with the same point exists (an edge or vertex shared by two
-// elements is one contact, not two). Returns the new count.
+// Appends a contact unless one with the same point or element exists (an edge or vertex shared
+// by two elements is one contact, not two). Returns the new count.
 std::size_t add_contact(const Vec3& point, const Vec3& centre, double radius, std::uint32_t element,
                         abi::SurfaceContact* out, std::size_t capacity, std::size_t count, double tolerance) {
   for (std::size_t k = 0; k < std::min(count, capacity); ++k) {
     const Vec3 other(out[k].point[0], out[k].point[1], out[k].point[2]);
-    if ((other - point).squaredNorm() <= tolerance * tolerance) return count;
+    if ((other - point).squaredNorm() <= tolerance * tolerance || out[k].element == element) return count;
   }
   if (count < capacity) {
     Vec3 offset = centre - point;
@@ -44,25 +45,35 @@ std::size_t add_contact(const Vec3& point, const Vec3& centre, double radius, st
   return count + 1;
 }
 
+// The part of a triangle a closest point lies on: a vertex (a, b, c), an edge (ab, bc, ca)
+// or the face's interior.
+enum class Feature : std::uint8_t { vertex_a, vertex_b, vertex_c, edge_ab, edge_bc, edge_ca, face };
+
+struct ClosestPoint {
+  Vec3 point;
+  Feature feature;
+};
+
 // Closest point of a triangle to p (Voronoi regions of vertices, edges and face).
-Vec3 closest_point_on_triangle(const Vec3& p, const Triangle& t) {
+ClosestPoint closest_point_on_triangle(const Vec3& p, const Triangle& t) {
   const Vec3 ab = t.b - t.a, ac = t.c - t.a, ap = p - t.a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0.0 && d2 <= 0.0) return t.a;
+  if (d1 <= 0.0 && d2 <= 0.0) return {t.a, Feature::vertex_a};
   const Vec3 bp = p - t.b;
   const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0.0 && d4 <= d3) return t.b;
+  if (d3 >= 0.0 && d4 <= d3) return {t.b, Feature::vertex_b};
   const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return t.a + ab * (d1 / (d1 - d3));
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return {t.a + ab * (d1 / (d1 - d3)), Feature::edge_ab};
   const Vec3 cp = p - t.c;
   const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0.0 && d5 <= d6) return t.c;
+  if (d6 >= 0.0 && d5 <= d6) return {t.c, Feature::vertex_c};
   const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return t.a + ac * (d2 / (d2 - d6));
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return {t.a + ac * (d2 / (d2 - d6)), Feature::edge_ca};
   const double va = d3 * d6 - d5 * d4;
-  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) return t.b + (t.c - t.b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
+    return {t.b + (t.c - t.b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))), Feature::edge_bc};
   const double denominator = 1.0 / (va + vb + vc);
-  return t.a + ab * (vb * denominator) + ac * (vc * denominator);
+  return {t.a + ab * (vb * denominator) + ac * (vc * denominator), Feature::face};
 }
 
 std::size_t write_triangles(const std::vector<Triangle>& triangles, double* vertices, std::size_t capacity) {
@@ -130,11 +141,18 @@ class Rectangle final : public abi::GeometryShape {
   double half_x_, half_y_;
 };
 
-// Triangles binned into a uniform grid, so a query tests only the triangles near it.
+// Triangles binned into a uniform grid, so a query tests only the triangles near it. The
+// triangles' shared edges and vertices are found once (corners welded within a tolerance), so
+// that a sphere is seen to touch an edge or vertex only where no triangle sharing it is nearer:
+// a sphere on a face next to a coplanar neighbour touches the face, not also the shared edge.
 class Mesh final : public abi::GeometryShape {
  public:
   explicit Mesh(std::vector<Triangle> triangles) : triangles_(std::move(triangles)) {
     if (triangles_.empty()) throw Error("a mesh needs at least one triangle");
+    // Element ids (patches, then edges, then vertices) must fit the contact's 32-bit element.
+    if (triangles_.size() > std::numeric_limits<std::uint32_t>::max() / 8)
+      throw Error(fmt::format("a mesh of {} triangles is too large (at most {})", triangles_.size(),
+                              std::numeric_limits<std::uint32_t>::max() / 8));
     lower_ = Vec3::Constant(infinity);
     upper_ = Vec3::Constant(-infinity);
     double edge_sum = 0.0;
@@ -148,6 +166,7 @@ class Mesh final : public abi::GeometryShape {
     // Cells about two mean edges wide keep a handful of triangles each.
     const Vec3 extent = (upper_ - lower_).cwiseMax(1e-12);
     cell_ = std::max(2.0 * edge_sum / (3.0 * static_cast<double>(triangles_.size())), extent.maxCoeff() / 256.0);
+    tolerance_ = 1e-9 * extent.maxCoeff();
     for (int d = 0; d < 3; ++d) cells_[d] = std::max(1L, static_cast<long>(std::ceil(extent[d] / cell_)));
     bins_.assign(static_cast<std::size_t>(cells_[0] * cells_[1] * cells_[2]), {});
     for (std::uint32_t k = 0; k < triangles_.size(); ++k) {
@@ -158,6 +177,7 @@ class Mesh final : public abi::GeometryShape {
         for (long y = a[1]; y <= b[1]; ++y)
           for (long z = a[2]; z <= b[2]; ++z) bins_[index(x, y, z)].push_back(k);
     }
+    build_topology();
   }
   void bounds(double lower[3], double upper[3]) const noexcept override {
     for (int k = 0; k < 3; ++k) {
@@ -172,7 +192,6 @@ class Mesh final : public abi::GeometryShape {
     if (((c.array() + reach) < lower_.array()).any() || ((c.array() - reach) > upper_.array()).any()) return 0;
     const auto a = cell_of(c - Vec3::Constant(reach)), b = cell_of(c + Vec3::Constant(reach));
     std::size_t count = 0;
-    const double tolerance = 1e-9 * cell_;
     // Visit each candidate triangle once, in increasing index, so results are deterministic.
     candidates_scratch().clear();
     for (long x = a[0]; x <= b[0]; ++x)
@@ -182,10 +201,20 @@ class Mesh final : public abi::GeometryShape {
     auto& candidates = candidates_scratch();
     std::sort(candidates.begin(), candidates.end());
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    double nearest_squared = reach * reach;
+    Vec3 nearest_point = Vec3::Zero();
+    std::uint32_t nearest_element = 0;
     for (std::uint32_t k : candidates) {
-      const Vec3 point = closest_point_on_triangle(c, triangles_[k]);
-      if ((c - point).squaredNorm() < reach * reach) count = add_contact(point, c, radius, k, out, capacity, count, tolerance);
+      const auto [point, feature] = closest_point_on_triangle(c, triangles_[k]);
+      const double squared = (c - point).squaredNorm();
+      if (squared >= reach * reach) continue;
+      if (squared < nearest_squared) nearest_squared = squared, nearest_point = point, nearest_element = element_of(k, feature);
+      if (is_contact(c, k, feature, point))
+        count = add_contact(point, c, radius, element_of(k, feature), out, capacity, count, tolerance_);
     }
+    // The nearest point of the mesh touches whatever the test above decided (rounding cannot
+    // lose the sphere's one certain contact); add_contact drops it when already there.
+    if (nearest_squared < reach * reach) count = add_contact(nearest_point, c, radius, nearest_element, out, capacity, count, tolerance_);
     return count;
   }
   std::size_t surface_triangles(double* vertices, std::size_t capacity) const noexcept override {
@@ -206,11 +235,184 @@ class Mesh final : public abi::GeometryShape {
   [[nodiscard]] std::size_t index(long x, long y, long z) const {
     return static_cast<std::size_t>((z * cells_[1] + y) * cells_[0] + x);
   }
+
+  // Shared vertices (corners within tolerance_ of each other), edges (vertex pairs), the
+  // triangles sharing each, and the flat patches (edge-connected coplanar triangles).
+  void build_topology() {
+    const std::size_t n = triangles_.size();
+    // Weld corners through a hash of cells tolerance_ wide, searching the neighbouring cells.
+    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> weld_cells;
+    std::vector<Vec3> vertices;
+    auto weld_cell = [&](long x, long y, long z) {
+      return (static_cast<std::uint64_t>(x) * 73856093U) ^ (static_cast<std::uint64_t>(y) * 19349663U) ^
+             (static_cast<std::uint64_t>(z) * 83492791U);
+    };
+    corner_vertex_.resize(3 * n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Triangle& t = triangles_[k];
+      const Vec3* corners[3] = {&t.a, &t.b, &t.c};
+      for (std::size_t i = 0; i < 3; ++i) {
+        const Vec3 q = (*corners[i] - lower_) / tolerance_;
+        const long x = std::lround(q.x()), y = std::lround(q.y()), z = std::lround(q.z());
+        std::uint32_t found = std::numeric_limits<std::uint32_t>::max();
+        for (long dx = -1; dx <= 1 && found == std::numeric_limits<std::uint32_t>::max(); ++dx)
+          for (long dy = -1; dy <= 1 && found == std::numeric_limits<std::uint32_t>::max(); ++dy)
+            for (long dz = -1; dz <= 1 && found == std::numeric_limits<std::uint32_t>::max(); ++dz) {
+              const auto bucket = weld_cells.find(weld_cell(x + dx, y + dy, z + dz));
+              if (bucket == weld_cells.end()) continue;
+              for (std::uint32_t v : bucket->second)
+                if ((vertices[v] - *corners[i]).squaredNorm() <= tolerance_ * tolerance_) {
+                  found = v;
+                  break;
+                }
+            }
+        if (found == std::numeric_limits<std::uint32_t>::max()) {
+          found = static_cast<std::uint32_t>(vertices.size());
+          vertices.push_back(*corners[i]);
+          weld_cells[weld_cell(x, y, z)].push_back(found);
+        }
+        corner_vertex_[3 * k + i] = found;
+      }
+    }
+    // Edges ab, bc, ca of each triangle, numbered in order of first appearance.
+    std::unordered_map<std::uint64_t, std::uint32_t> edge_of_pair;
+    triangle_edge_.resize(3 * n);
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t i = 0; i < 3; ++i) {
+        const std::uint32_t u = corner_vertex_[3 * k + i], w = corner_vertex_[3 * k + (i + 1) % 3];
+        const std::uint64_t pair = (static_cast<std::uint64_t>(std::min(u, w)) << 32U) | std::max(u, w);
+        triangle_edge_[3 * k + i] = edge_of_pair.try_emplace(pair, static_cast<std::uint32_t>(edge_of_pair.size())).first->second;
+      }
+    const std::size_t edge_count = edge_of_pair.size(), vertex_count = vertices.size();
+    auto incidence = [n](const std::vector<std::uint32_t>& of_corner, std::size_t items, std::vector<std::uint32_t>& start,
+                         std::vector<std::uint32_t>& sharing) {
+      start.assign(items + 1, 0);
+      for (std::size_t s = 0; s < 3 * n; ++s)
+        if (s % 3 == 0 || of_corner[s] != of_corner[s - 1]) ++start[of_corner[s] + 1];
+      for (std::size_t e = 0; e < items; ++e) start[e + 1] += start[e];
+      sharing.resize(start[items]);
+      std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t s = 0; s < 3 * n; ++s)
+        if (s % 3 == 0 || of_corner[s] != of_corner[s - 1]) sharing[fill[of_corner[s]]++] = static_cast<std::uint32_t>(s / 3);
+    };
+    incidence(triangle_edge_, edge_count, edge_start_, edge_triangles_);
+    incidence(corner_vertex_, vertex_count, vertex_start_, vertex_triangles_);
+
+    // Patches: triangles joined across shared edges where their planes agree (within about
+    // 1e-6 rad), by union-find, numbered in order of their lowest triangle.
+    std::vector<std::uint32_t> parent(n);
+    for (std::uint32_t k = 0; k < n; ++k) parent[k] = k;
+    auto root = [&parent](std::uint32_t k) {
+      while (parent[k] != k) k = parent[k] = parent[parent[k]];
+      return k;
+    };
+    auto unit_normal = [this](std::uint32_t k) -> Vec3 {
+      const Triangle& t = triangles_[k];
+      const Vec3 normal = (t.b - t.a).cross(t.c - t.a);
+      const double length = normal.norm();
+      return length > 0.0 ? Vec3(normal / length) : Vec3::Zero();
+    };
+    for (std::size_t e = 0; e < edge_count; ++e)
+      for (std::uint32_t s = edge_start_[e]; s + 1 < edge_start_[e + 1]; ++s)
+        for (std::uint32_t r = s + 1; r < edge_start_[e + 1]; ++r) {
+          const std::uint32_t i = edge_triangles_[s], j = edge_triangles_[r];
+          if (std::abs(unit_normal(i).dot(unit_normal(j))) >= 1.0 - 1e-12) parent[std::max(root(i), root(j))] = std::min(root(i), root(j));
+        }
+    patch_.resize(n);
+    std::uint32_t patches = 0;
+    for (std::uint32_t k = 0; k < n; ++k) patch_[k] = root(k) == k ? patches++ : patch_[root(k)];
+
+    // An edge inside a patch, or a vertex whose triangles and edges are all inside one, is part
+    // of the flat surface: a contact there is the patch's, so its history carries over as the
+    // sphere rolls from one triangle onto the next. Other edges and vertices are their own.
+    const auto flat = [&](std::uint32_t first, std::uint32_t last) {
+      if (last - first < 2) return false;
+      for (std::uint32_t s = first; s < last; ++s)
+        if (patch_[edge_triangles_[s]] != patch_[edge_triangles_[first]]) return false;
+      return true;
+    };
+    edge_element_.resize(edge_count);
+    for (std::size_t e = 0; e < edge_count; ++e)
+      edge_element_[e] = flat(edge_start_[e], edge_start_[e + 1]) ? patch_[edge_triangles_[edge_start_[e]]]
+                                                                   : patches + static_cast<std::uint32_t>(e);
+    vertex_element_.resize(vertex_count);
+    for (std::size_t v = 0; v < vertex_count; ++v)
+      vertex_element_[v] = patches + static_cast<std::uint32_t>(edge_count) + static_cast<std::uint32_t>(v);
+    std::vector<std::uint8_t> vertex_flat(vertex_count, 1);
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t i = 0; i < 3; ++i) {
+        const std::uint32_t v = corner_vertex_[3 * k + i], w = corner_vertex_[3 * k + (i + 1) % 3];
+        if (edge_element_[triangle_edge_[3 * k + i]] != patch_[k]) vertex_flat[v] = vertex_flat[w] = 0;
+        if (patch_[k] != patch_[vertex_triangles_[vertex_start_[v]]]) vertex_flat[v] = 0;
+      }
+    for (std::size_t v = 0; v < vertex_count; ++v)
+      if (vertex_flat[v] != 0) vertex_element_[v] = patch_[vertex_triangles_[vertex_start_[v]]];
+  }
+
+  // The element a contact on `feature` of triangle k reports (its history's key).
+  [[nodiscard]] std::uint32_t element_of(std::uint32_t k, Feature feature) const {
+    switch (feature) {
+      case Feature::face: return patch_[k];
+      case Feature::edge_ab: return edge_element_[triangle_edge_[3 * k]];
+      case Feature::edge_bc: return edge_element_[triangle_edge_[3 * k + 1]];
+      case Feature::edge_ca: return edge_element_[triangle_edge_[3 * k + 2]];
+      case Feature::vertex_a: return vertex_element_[corner_vertex_[3 * k]];
+      case Feature::vertex_b: return vertex_element_[corner_vertex_[3 * k + 1]];
+      case Feature::vertex_c: return vertex_element_[corner_vertex_[3 * k + 2]];
+    }
+    return patch_[k];
+  }
+
+  // Whether triangle k's closest point to c, on its `feature`, is a contact. A face point
+  // always is. An edge or vertex point is only where it is also the closest point of every
+  // other triangle sharing that edge or vertex, and none of them has it inside its face:
+  // otherwise one of them is nearer there (the sphere is over its face, or nearer its other
+  // edge), so the point is no local minimum of the distance to the surface, and that nearer
+  // point is the contact.
+  [[nodiscard]] bool is_contact(const Vec3& c, std::uint32_t k, Feature feature, const Vec3& point) const {
+    std::uint32_t first = 0, last = 0;
+    switch (feature) {
+      case Feature::face: return true;
+      case Feature::edge_ab:
+      case Feature::edge_bc:
+      case Feature::edge_ca: {
+        const std::uint32_t e = triangle_edge_[3 * k + static_cast<std::size_t>(feature) - static_cast<std::size_t>(Feature::edge_ab)];
+        first = edge_start_[e], last = edge_start_[e + 1];
+        for (std::uint32_t s = first; s < last; ++s)
+          if (!agrees(c, k, edge_triangles_[s], point)) return false;
+        return true;
+      }
+      case Feature::vertex_a:
+      case Feature::vertex_b:
+      case Feature::vertex_c: {
+        const std::uint32_t v = corner_vertex_[3 * k + static_cast<std::size_t>(feature)];
+        first = vertex_start_[v], last = vertex_start_[v + 1];
+        for (std::uint32_t s = first; s < last; ++s)
+          if (!agrees(c, k, vertex_triangles_[s], point)) return false;
+        return true;
+      }
+    }
+    return true;
+  }
+  // Whether triangle `other`'s closest point to c is `point`, off its face (k itself agrees).
+  [[nodiscard]] bool agrees(const Vec3& c, std::uint32_t k, std::uint32_t other, const Vec3& point) const {
+    if (other == k) return true;
+    const auto [closest, feature] = closest_point_on_triangle(c, triangles_[other]);
+    return feature != Feature::face && (closest - point).squaredNorm() <= tolerance_ * tolerance_;
+  }
+
   std::vector<Triangle> triangles_;
   Vec3 lower_, upper_;
   double cell_{};
+  double tolerance_{};  // m: corners this close are one vertex, points this close one contact
   std::array<long, 3> cells_{};
   std::vector<std::vector<std::uint32_t>> bins_;
+  std::vector<std::uint32_t> corner_vertex_;   // vertex of corner i of triangle k, at 3k + i
+  std::vector<std::uint32_t> triangle_edge_;   // edge ab, bc, ca of triangle k, at 3k + 0, 1, 2
+  std::vector<std::uint32_t> edge_start_, edge_triangles_;      // triangles sharing each edge
+  std::vector<std::uint32_t> vertex_start_, vertex_triangles_;  // triangles sharing each vertex
+  std::vector<std::uint32_t> patch_;           // flat patch of each triangle
+  std::vector<std::uint32_t> edge_element_, vertex_element_;
 };
 
 // A surface of revolution about +z, given as segments of its profile in the (rho, z)

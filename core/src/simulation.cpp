@@ -157,6 +157,26 @@ struct Source {
 // A particle slot that does not exist (of an id with no slot in the old list).
 constexpr auto absent_slot = std::numeric_limits<std::uint32_t>::max();
 
+// The larger of two squared displacements; a NaN sticks (std::max would drop it), so that a
+// blown-up particle is seen at the rebuild check.
+inline double larger_or_nan(double worst, double x) { return x > worst || std::isnan(x) ? x : worst; }
+
+// Throws if a particle's position or velocity is not finite: a run that has blown up (most
+// often a time step too large for its stiffest contact) must stop, not go on with NaN.
+void require_finite_state(const ParticleStore& p, std::uint64_t step, double time, double time_step) {
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const char* what = !p.position[k].allFinite()           ? "position"
+                       : !p.velocity[k].allFinite()         ? "velocity"
+                       : !p.angular_velocity[k].allFinite() ? "angular velocity"
+                                                            : nullptr;
+    if (what == nullptr) continue;
+    const Vec3& value = what[0] == 'p' ? p.position[k] : what[0] == 'v' ? p.velocity[k] : p.angular_velocity[k];
+    throw Error(fmt::format("particle {} has a non-finite {} ({}, {}, {}) at step {} (t = {} s): the run has blown up; "
+                            "try a smaller time step (now {} s)",
+                            p.id[k], what, value.x(), value.y(), value.z(), step, time, time_step));
+  }
+}
+
 // Index of the contact between materials a and b in the per-pair tables of n materials.
 constexpr std::size_t material_pair(std::size_t a, std::size_t b, std::size_t n) { return a * n + b; }
 
@@ -509,7 +529,44 @@ GeometryId Simulation::geometry_id(const std::string& name) const {
 void Simulation::add_source(std::shared_ptr<abi::ParticleSource> source, MaterialId material) {
   if (!source) throw Error("add_source: null source");
   if (material >= materials_.size()) throw Error("add_source: material id out of range");
+  if (initialised_) require_interactions_for(material, "add_source");
   impl_->sources.push_back({std::move(source), material});
+}
+
+void Simulation::require_interactions_for(MaterialId material, const char* what) const {
+  // The pair table holds a model only where one was set; a contact of another pair would read
+  // an empty entry.
+  std::vector<bool> meets(materials_.size(), false);
+  meets[material] = true;
+  for (MaterialId m : particles_.material) meets[m] = true;
+  for (const auto& s : impl_->sources) meets[s.material] = true;
+  for (const auto& g : geometry_) meets[g.material] = true;
+  for (std::size_t m = 0; m < materials_.size(); ++m)
+    if (meets[m] && !impl_->pair_table[material_pair(material, m, materials_.size())])
+      throw Error(fmt::format("{}: no interaction is defined between materials '{}' and '{}'", what, materials_[material].name,
+                              materials_[m].name));
+}
+
+std::string Simulation::source_name(std::size_t k) const {
+  return fmt::format("particle source {} (material '{}')", k, materials_[impl_->sources[k].material].name);
+}
+
+void Simulation::check_emitted(std::size_t k, std::size_t made) const {
+  const auto& fresh = impl_->fresh;
+  if (made > fresh.size())
+    throw Error(fmt::format("{} reports {} new particles at t = {} s, more than the {} it was given room for", source_name(k), made,
+                            time_, fresh.size()));
+  const abi::ParticleSource& source = *impl_->sources[k].source;
+  for (std::size_t j = 0; j < made; ++j) {
+    const abi::NewParticle& f = fresh[j];
+    const Vec3 position(f.position[0], f.position[1], f.position[2]), velocity(f.velocity[0], f.velocity[1], f.velocity[2]);
+    // The time step and the contact search were sized for the declared radii.
+    if (!(f.radius >= source.min_radius() && f.radius <= source.max_radius()) || !position.allFinite() || !velocity.allFinite())
+      throw Error(fmt::format("{} made particle {} of {} at t = {} s with radius {} m (declared {} to {} m), position ({}, {}, {}) m, "
+                              "velocity ({}, {}, {}) m/s: radius out of range or a value not finite",
+                              source_name(k), j, made, time_, f.radius, source.min_radius(), source.max_radius(), position.x(),
+                              position.y(), position.z(), velocity.x(), velocity.y(), velocity.z()));
+  }
 }
 
 bool Simulation::sources_finished() const {
@@ -519,6 +576,7 @@ bool Simulation::sources_finished() const {
 std::size_t Simulation::add_particle(const Vec3& position, double radius, MaterialId material, const Vec3& velocity) {
   if (material >= materials_.size()) throw Error("add_particle: material id out of range");
   if (!(radius > 0.0)) throw Error(fmt::format("add_particle: radius must be positive, got {}", radius));
+  if (initialised_) require_interactions_for(material, "add_particle");
   impl_->rebuild_needed = true;
   impl_->forces_valid = false;
   return particles_.add(position, radius, materials_[material].density, material, velocity);
@@ -547,9 +605,15 @@ void Simulation::initialise() {
     max_radius = std::max(max_radius, particles_.radius[k]);
     particle_material[particles_.material[k]] = true;
   }
-  for (const auto& s : impl.sources) {
-    min_radius = std::min(min_radius, s.source->min_radius());
-    max_radius = std::max(max_radius, s.source->max_radius());
+  for (std::size_t k = 0; k < impl.sources.size(); ++k) {
+    const Source& s = impl.sources[k];
+    // The time step and the contact search are sized by these: a radius of 0 would step forever.
+    const double smallest = s.source->min_radius(), largest = s.source->max_radius();
+    if (!(smallest > 0.0 && smallest <= largest && largest < std::numeric_limits<double>::infinity()))
+      throw Error(fmt::format("{} declares radii from {} to {} m; they must satisfy 0 < min_radius <= max_radius < infinity",
+                              source_name(k), smallest, largest));
+    min_radius = std::min(min_radius, smallest);
+    max_radius = std::max(max_radius, largest);
     particle_material[s.material] = true;
   }
   if (max_radius == 0.0) throw Error("the simulation has no particles and no particle source");
@@ -567,6 +631,7 @@ void Simulation::initialise() {
   }
 
   double dt_limit = std::numeric_limits<double>::infinity();
+  const PairInteraction* limiting = nullptr;  // the model whose critical time step is dt_limit
   impl.history_stride = 1;
   impl.update_ranges(max_radius);
   for (auto& entry : impl.pair_table)
@@ -575,7 +640,11 @@ void Simulation::initialise() {
     if (!particle_material[a]) continue;
     const double mass = materials_[a].density * 4.0 / 3.0 * std::numbers::pi * min_radius * min_radius * min_radius;
     for (std::size_t b = 0; b < n; ++b)
-      if (auto& entry = impl.pair_table[material_pair(a, b, n)]; entry) dt_limit = std::min(dt_limit, entry->model->critical_time_step(min_radius, mass));
+      if (auto& entry = impl.pair_table[material_pair(a, b, n)]; entry) {
+        // Not std::min: a NaN from a model must reach the check below.
+        const double critical = entry->model->critical_time_step(min_radius, mass);
+        if (!(critical >= dt_limit)) dt_limit = critical, limiting = &*entry;
+      }
   }
   if (settings_.time_step) {
     if (!(*settings_.time_step > 0.0)) throw Error("time_step must be positive");
@@ -587,6 +656,12 @@ void Simulation::initialise() {
     time_step_ = settings_.rayleigh_fraction * rayleigh;
   }
   time_step_ = std::min(time_step_, dt_limit);
+  // A step of 0 or NaN would never reach an end time; one from a model is checked here.
+  if (limiting != nullptr && !(dt_limit > 0.0 && dt_limit < std::numeric_limits<double>::infinity()))
+    throw Error(fmt::format("contact model '{}' gives a critical time step of {} s; it must be positive and finite",
+                            limiting->model_name, dt_limit));
+  if (!(time_step_ > 0.0 && time_step_ < std::numeric_limits<double>::infinity()))
+    throw Error(fmt::format("the time step is {} s; it must be positive and finite", time_step_));
   impl.skin = settings_.skin > 0.0 ? settings_.skin : 0.2 * min_radius;
   impl.threads = std::max(1, settings_.threads);
   impl.pair_batches.assign(static_cast<std::size_t>(impl.threads), std::vector<Batch>(impl.pair_table.size()));
@@ -745,6 +820,9 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     std::swap(impl.old_history, impl.pair_history);
     std::swap(impl.old_active, impl.pair_active);
 
+    // A particle blown to infinity or NaN would be binned out of any grid (or dropped as out of
+    // the domain): stop the run instead.
+    require_finite_state(p, steps_, time_, dt);
     // Remove particles that left the domain.
     if (settings_.domain) {
       const auto& [lower, upper] = *settings_.domain;
@@ -909,8 +987,8 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       double worst = 0.0;
       if (impl.position_at_build.size() != n) worst = std::numeric_limits<double>::infinity();
       else
-        for (std::size_t k = 0; k < n; ++k) worst = std::max(worst, (p.position[k] - impl.position_at_build[k]).squaredNorm());
-      impl.rebuild_needed = worst > limit_sq || bodies_moved();
+        for (std::size_t k = 0; k < n; ++k) worst = larger_or_nan(worst, (p.position[k] - impl.position_at_build[k]).squaredNorm());
+      impl.rebuild_needed = !(worst <= limit_sq) || bodies_moved();
     }
     if (impl.rebuild_needed) rebuild(team);
   };
@@ -1023,6 +1101,8 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
         if (count > found.size()) {
           found.resize(count);
           count = body.shape->find_contacts(local.data(), p.radius[k], range, found.data(), found.size());
+          // A shape that asks for more room again is read no further than what it was given.
+          count = std::min(count, found.size());
         }
         for (std::size_t e = 0; e < count; ++e)
           found_here.push_back({{g, p.id[k], found[e].element, static_cast<std::uint32_t>(k)}, found[e]});
@@ -1184,7 +1264,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     for (std::size_t k = begin; k < end; ++k) {
       kick(k, twice);
       p.position[k] += dt * p.velocity[k];
-      if constexpr (decltype(measure)::value) worst = std::max(worst, (p.position[k] - impl.position_at_build[k]).squaredNorm());
+      if constexpr (decltype(measure)::value) worst = larger_or_nan(worst, (p.position[k] - impl.position_at_build[k]).squaredNorm());
     }
     return worst;
   };
@@ -1291,8 +1371,9 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       sync(impl.phase_spin);  // A
       if ((failed = failed_a)) break;
       double worst = 0.0;
-      for (std::size_t u = 0; u < static_cast<std::size_t>(team); ++u) worst = std::max(worst, impl.worst_by_thread[u]);
-      if (rebuild_flagged || sources_active || moved || worst > limit_sq) {
+      for (std::size_t u = 0; u < static_cast<std::size_t>(team); ++u) worst = larger_or_nan(worst, impl.worst_by_thread[u]);
+      // Not (worst <= limit): a NaN displacement (a blown-up particle) rebuilds, which stops it.
+      if (rebuild_flagged || sources_active || moved || !(worst <= limit_sq)) {
         // Phase S: new particles from the sources, and the neighbour list when it is due.
         if (t == 0) guarded(failed_s, [&] {
             if (impl.position_at_build.size() != p.size()) impl.rebuild_needed = true;
@@ -1301,6 +1382,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
               auto& fresh = impl.fresh;
               const abi::ParticleView view{p.size(), p.position.empty() ? nullptr : p.position[0].data(), p.radius.data()};
               const std::size_t made = s.source->emit(time_, view, fresh.data(), fresh.size());
+              check_emitted(static_cast<std::size_t>(&s - impl.sources.data()), made);
               for (std::size_t k = 0; k < made; ++k) {
                 const auto& f = fresh[k];
                 p.add(Vec3(f.position[0], f.position[1], f.position[2]), f.radius, materials_[s.material].density, s.material,
@@ -1309,7 +1391,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
               if (made > 0) impl.rebuild_needed = true;
             }
             // Nothing was added unless a rebuild is due, so the drift's displacement holds.
-            if (!impl.rebuild_needed) impl.rebuild_needed = worst > limit_sq || moved;
+            if (!impl.rebuild_needed) impl.rebuild_needed = !(worst <= limit_sq) || moved;
             rebuilding = impl.rebuild_needed;
             if (rebuilding) begin_rebuild();
           });
@@ -1409,6 +1491,8 @@ RunResult Simulation::run(const StopConditions& stop) {
       advance(count, &particle_steps);
     }
     if ((steps_ - start_steps) % interval != 0 || time_ < stop.settle_after || !sources_finished() || particles_.empty()) continue;
+    // A NaN speed or energy compares false with any limit: the run would go on at rest.
+    if (checks_state) require_finite_state(particles_, steps_, time_, time_step_);
     if (stop.kinetic_energy_per_particle &&
         particles_.kinetic_energy() / static_cast<double>(particles_.size()) < *stop.kinetic_energy_per_particle)
       result.stop_reason = "kinetic_energy";

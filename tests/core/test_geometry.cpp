@@ -100,6 +100,82 @@ TEST_SUITE("geometry") {
     CHECK(normal_of(vertex[0]).isApprox(Vec3::Ones().normalized(), 1e-9));
   }
 
+  TEST_CASE("mesh: a sphere on a face beside a coplanar neighbour touches the face only") {
+    auto mesh = tilth::make_mesh(cube(0.1));
+    // Over triangle {4, 6, 7}, 0.2 mm from the diagonal it shares with {4, 5, 6}: that
+    // neighbour's closest point on the diagonal is no second contact.
+    auto beside = contacts_of(*mesh, Vec3(0.03, 0.0302, 0.1009), 0.001);
+    REQUIRE(beside.size() == 1);
+    CHECK(beside[0].overlap == doctest::Approx(1e-4));
+    CHECK(normal_of(beside[0]).isApprox(Vec3::UnitZ(), 1e-12));
+    // Across the diagonal the face is the same flat patch, so the element (the key of the
+    // contact's history) does not change.
+    auto across = contacts_of(*mesh, Vec3(0.0302, 0.03, 0.1009), 0.001);
+    REQUIRE(across.size() == 1);
+    CHECK(across[0].element == beside[0].element);
+    // A nearly coplanar neighbour (a fold of 1 mrad along the diagonal) is no second contact either.
+    const Vec3 low(0.1, 0.0, -1e-4), a(0, 0, 0), b(0.1, 0.1, 0), c(0, 0.1, 0);
+    auto folded = tilth::make_mesh({{a, b, c}, {a, low, b}});
+    auto near_fold = contacts_of(*folded, Vec3(0.03, 0.0302, 0.0009), 0.001);
+    REQUIRE(near_fold.size() == 1);
+    CHECK(near_fold[0].overlap == doctest::Approx(1e-4));
+    CHECK(normal_of(near_fold[0]).isApprox(Vec3::UnitZ(), 1e-12));
+  }
+
+  TEST_CASE("mesh: a sphere near a vertex shared by coplanar triangles touches once") {
+    // A flat hexagon of six triangles around the origin; the sphere is over sector 0 (0-60 deg)
+    // close to the centre, where sectors 1 and 2 have closest points on their edges and sectors
+    // 3-5 at the centre vertex, none of them a contact.
+    std::vector<tilth::Triangle> fan;
+    auto at = [](double degrees) {
+      const double angle = degrees * std::numbers::pi / 180.0;
+      return Vec3(0.01 * std::cos(angle), 0.01 * std::sin(angle), 0.0);
+    };
+    for (int k = 0; k < 6; ++k) fan.push_back({Vec3::Zero(), at(60.0 * k), at(60.0 * (k + 1))});
+    auto mesh = tilth::make_mesh(fan);
+    const double angle = 50.0 * std::numbers::pi / 180.0;
+    for (const double r : {0.0, 1e-5, 2e-4}) {
+      CAPTURE(r);
+      auto c = contacts_of(*mesh, Vec3(r * std::cos(angle), r * std::sin(angle), 0.0009), 0.001);
+      REQUIRE(c.size() == 1);
+      CHECK(c[0].overlap == doctest::Approx(1e-4));
+      CHECK(normal_of(c[0]).isApprox(Vec3::UnitZ(), 1e-12));
+    }
+    // Below it too (two-sided), and off the hexagon's outer corner at 60 deg, one contact.
+    auto below = contacts_of(*mesh, Vec3(1e-5, 2e-5, -0.0009), 0.001);
+    REQUIRE(below.size() == 1);
+    CHECK(normal_of(below[0]).isApprox(-Vec3::UnitZ(), 1e-12));
+    auto corner = contacts_of(*mesh, at(60.0) * 1.05, 0.001);
+    REQUIRE(corner.size() == 1);
+    CHECK(corner[0].overlap == doctest::Approx(0.001 - 0.0005));
+  }
+
+  TEST_CASE("mesh: a sphere over a convex edge or corner of a cube touches it once") {
+    auto mesh = tilth::make_mesh(cube(0.1));
+    // Top-back edge (y = z = 0.1), along which no diagonal runs.
+    auto edge = contacts_of(*mesh, Vec3(0.05, 0.1005, 0.1005), 0.001);
+    REQUIRE(edge.size() == 1);
+    CHECK(edge[0].overlap == doctest::Approx(0.001 - std::sqrt(2.0) * 0.0005));
+    CHECK(normal_of(edge[0]).isApprox(Vec3(0, 1, 1).normalized(), 1e-9));
+    // Top-front edge (y = 0, z = 0.1), the end of the top face's and the front face's diagonals.
+    auto diagonal_edge = contacts_of(*mesh, Vec3(0.02, -0.0005, 0.1005), 0.001);
+    REQUIRE(diagonal_edge.size() == 1);
+    CHECK(normal_of(diagonal_edge[0]).isApprox(Vec3(0, -1, 1).normalized(), 1e-9));
+    // Corners shared by three, four or five triangles.
+    for (const Vec3& corner : {Vec3(0.1, 0.1, 0.1), Vec3(0, 0, 0.1), Vec3(0.1, 0, 0)}) {
+      CAPTURE(corner.transpose());
+      const Vec3 outward = (corner - Vec3::Constant(0.05)).normalized();
+      auto c = contacts_of(*mesh, corner + 0.0007 * outward, 0.001);
+      REQUIRE(c.size() == 1);
+      CHECK(c[0].overlap == doctest::Approx(0.0003));
+      CHECK(normal_of(c[0]).isApprox(outward, 1e-9));
+    }
+    // Over the top face near the edge, the face alone (the edge's other face is below it).
+    auto near_edge = contacts_of(*mesh, Vec3(0.05, 0.0998, 0.1009), 0.001);
+    REQUIRE(near_edge.size() == 1);
+    CHECK(normal_of(near_edge[0]).isApprox(Vec3::UnitZ(), 1e-12));
+  }
+
   TEST_CASE("STL files, ASCII and binary, read the same triangles") {
     const auto directory = std::filesystem::path(TILTH_TEST_BINARY_DIR) / "scratch" / "stl";
     std::filesystem::create_directories(directory);

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -70,6 +71,9 @@ TEST_SUITE("plugins") {
     const auto message = load_error(host, file);
     check_contains(message, file.string());
     check_contains(message, "cannot be loaded");
+    // The dynamic loader's own reason (dlerror), not only Boost's "Bad file descriptor".
+    check_contains(message, "cannot read file data");  // glibc's words for a truncated file
+    CHECK(message.find("Bad file descriptor") == std::string::npos);
   }
 
   TEST_CASE("a shared object without a descriptor") {
@@ -107,6 +111,17 @@ TEST_SUITE("plugins") {
     check_contains(message, "duplicate_model.so");
     check_contains(message, "tilth_hertz_mindlin.so");
     check_contains(message, "hertz_mindlin");
+    CHECK(host.origin_of_contact_model("hertz_mindlin").find("tilth_hertz_mindlin.so") != std::string::npos);
+  }
+
+  TEST_CASE("a clash fails the whole load even when the plugin returns ok") {
+    tilth::PluginHost host;
+    host.load(reference / "tilth_hertz_mindlin.so");
+    const auto message = load_error(host, broken / "ignored_clash.so");
+    check_contains(message, "ignored_clash.so");
+    check_contains(message, "'hertz_mindlin'");
+    const auto names = host.contact_model_names();
+    CHECK(std::find(names.begin(), names.end(), "ignored_clash_silent") == names.end());
     CHECK(host.origin_of_contact_model("hertz_mindlin").find("tilth_hertz_mindlin.so") != std::string::npos);
   }
 

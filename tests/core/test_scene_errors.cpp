@@ -108,6 +108,23 @@ TEST_SUITE("scene") {
         {"not YAML", "seed: 3", "seed: [3", {"bad.yaml:", "not valid YAML"}},
         {"missing section", "materials:\n", "materialz:\n", {"bad.yaml:1:1", "missing key 'materials'"}},
         {"plugin file missing", "seed: 3", "seed: 3\nplugins: [no_such_plugin.so]", {"bad.yaml:2:", "plugins[0]", "no_such_plugin.so", "file not found"}},
+        // yaml-cpp keeps both entries of a repeated key; the loader must not pick one silently.
+        {"key repeated in a flow mapping", "density: 2610,", "density: 2610, density: 1000,",
+         {"bad.yaml:8:25", "materials.soil.density", "given twice", "first at line 8, column 10"}},
+        {"top-level section repeated", "  progress: false\n", "  progress: false\nparticles: []\n",
+         {"bad.yaml:28:1", "key 'particles'", "given twice", "first at line 21"}},
+        {"material defined twice", "  steel: {density: 7865", "  soil: {density: 7865", {"bad.yaml:9:3", "materials.soil", "given twice", "first at line 8"}},
+        {"key repeated in a block mapping of a list item", "count: 10", "count: 10\n    count: 20",
+         {"bad.yaml:24:5", "particles[0].count", "given twice", "first at line 23"}},
+        {"model parameter repeated", "restitution: 0.5, friction: 0.4}", "restitution: 0.5, friction: 0.4, friction: 0.9}",
+         {"bad.yaml:16:", "interactions[1].parameters.friction", "given twice"}},
+        {"material pair repeated in the other order", "geometry:\n",
+         "  - materials: [steel, soil]\n    model: hertz_mindlin\n    parameters: {restitution: 0.5, friction: 0.4}\ngeometry:\n",
+         {"bad.yaml:17:", "interactions[2].materials", "[steel, soil] is given twice", "interactions[1].materials", "bad.yaml:14:"}},
+        {"material pair repeated in the same order", "materials: [soil, steel]", "materials: [soil, soil]",
+         {"bad.yaml:14:", "interactions[1].materials", "[soil, soil] is given twice", "interactions[0].materials", "bad.yaml:11:"}},
+        {"list as a top-level key", "seed: 3", "seed: 3\n? [a, b]\n: 1", {"bad.yaml:2:3", "(top level)", "plain text"}},
+        {"mapping as a material name", "materials:\n", "materials:\n  {clay: 1}: {density: 1}\n", {"bad.yaml:8:3", "key 'materials'", "plain text"}},
     };
     for (const auto& entry : table) {
       const std::string what = entry.what;
@@ -137,5 +154,43 @@ TEST_SUITE("scene") {
     CHECK(scene_error(valid_scene, wrong).find("the scene has no key 'materials.clay'") != std::string::npos);
     wrong.set = {"materials.soil.poisson_ratio=0.6"};
     CHECK(scene_error(valid_scene, wrong).find("materials.soil.poisson_ratio") != std::string::npos);
+  }
+
+  TEST_CASE("errors in --set values name the override, not a file position") {
+    struct Override {
+      std::vector<std::string> set;
+      std::vector<const char*> message_parts;
+    };
+    const std::vector<Override> table = {
+        {{"particles.0.radius=abc"}, {"--set 'particles.0.radius=abc': key 'particles[0].radius'", "expected a number", "abc"}},
+        {{"stop.end_time=-1"}, {"--set 'stop.end_time=-1': key 'stop.end_time'", "> 0"}},
+        {{"simulation.timestep=1e-5"}, {"--set 'simulation.timestep=1e-5': key 'simulation.timestep'", "unknown key"}},
+        {{"materials.soil={density: 2700}"}, {"--set 'materials.soil={density: 2700}': key 'materials.soil'", "missing key 'shear_modulus'"}},
+        {{"interactions.1.parameters={friction: 0.4, friction: 0.5}"},
+         {"--set 'interactions.1.parameters={friction: 0.4, friction: 0.5}'", "interactions[1].parameters.friction", "given twice"}},
+        // The later override replaced the earlier one's value, so it is the one named.
+        {{"materials.soil.shear_modulus=1e7", "materials.soil={density: 2700, shear_modulus: soft, poisson_ratio: 0.3}"},
+         {"--set 'materials.soil={density: 2700, shear_modulus: soft, poisson_ratio: 0.3}'", "materials.soil.shear_modulus", "soft"}},
+    };
+    for (const auto& entry : table) {
+      tilth::SceneOptions options;
+      options.set = entry.set;
+      const std::string message = scene_error(valid_scene, options);
+      CAPTURE(message);
+      CHECK_FALSE(message.empty());
+      CHECK(message.find("bad.yaml") == std::string::npos);
+      for (const std::string part : entry.message_parts) {
+        CAPTURE(part);
+        CHECK(message.find(part) != std::string::npos);
+      }
+    }
+
+    // An error in the file itself still gives its position when an override touched another key.
+    tilth::SceneOptions options;
+    options.set = {"materials.soil.density=2700"};
+    const std::string message = scene_error(replaced(valid_scene, "poisson_ratio: 0.41}", "poisson_ratio: 0.7}"), options);
+    CAPTURE(message);
+    CHECK(message.find("bad.yaml:8:") != std::string::npos);
+    CHECK(message.find("--set") == std::string::npos);
   }
 }

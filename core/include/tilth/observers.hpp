@@ -6,10 +6,15 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <string>
 
 #include "tilth/simulation.hpp"
 
 namespace tilth {
+
+// Writes `text` to `file` through a temporary (file.part) and a rename, so a reader never sees
+// half a file; throws tilth::Error, leaving `file` as it was, when writing or closing fails.
+void write_atomically(const std::filesystem::path& file, const std::string& text);
 
 // VTK XML PolyData frames of the particles (frame_NNNNN.vtp, with id, radius, velocity,
 // angular velocity, material) and of the geometry surfaces (geometry_NNNNN.vtp), each series

@@ -114,6 +114,14 @@ class Simulation {
   // Runs `steps` steps (and the observers after each) in one OpenMP parallel region; adds the
   // particle count after each step to *particle_steps when given.
   void advance(std::uint64_t steps, double* particle_steps);
+  // "particle source k (material '...')", for errors about what a source declared or made.
+  [[nodiscard]] std::string source_name(std::size_t k) const;
+  // Throws unless source k's `made` particles (in the emit buffer) fit the buffer and have
+  // finite positions and velocities and radii within the source's declared range.
+  void check_emitted(std::size_t k, std::size_t made) const;
+  // After set-up, a particle or source of `material` joins a run: it needs a model for every
+  // material it can meet (`what` names the call in the error).
+  void require_interactions_for(MaterialId material, const char* what) const;
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
