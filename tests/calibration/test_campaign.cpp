@@ -198,6 +198,29 @@ TEST_SUITE("campaign") {
     check_same_report(dir, again);
   }
 
+  TEST_CASE("a run stopped at an earlier stage leaves none of the last run's later tables and figures") {
+    const fs::path dir = work / "stopped-earlier";
+    fs::remove_all(dir);
+    fs::copy(reference(), dir, fs::copy_options::recursive);
+    REQUIRE(fs::exists(dir / "tables" / "calibrated.csv"));
+    const Result r = calibrate({"run", tiny_campaign.string(), "--out", dir.string(), "--stop-after", "screening", "--resume", "--quiet"},
+                               work / "stopped-earlier.log");
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    CHECK(fs::exists(dir / "tables" / "screening.csv"));
+    CHECK(fs::exists(dir / "report.md"));
+    for (const char* later : {"tables/steepest.csv", "tables/calibrated.csv", "tables/verification.csv", "figures/response_surface"})
+      CHECK_MESSAGE(!fs::exists(dir / later), later);
+  }
+
+  TEST_CASE("--resume where there is no store is refused before anything runs") {
+    const fs::path nowhere = work / "no-store-here";
+    fs::remove_all(nowhere);
+    const Result r = calibrate({"run", tiny_campaign.string(), "--out", nowhere.string(), "--resume", "--quiet"}, work / "no-store.log");
+    CHECK(r.status == 2);
+    CHECK_MESSAGE(r.err.find("nothing to resume") != std::string::npos, r.err);
+    CHECK_FALSE(fs::exists(nowhere / "runs.sqlite"));
+  }
+
   TEST_CASE("a store holding another campaign's runs is refused") {
     const fs::path other = with_reference_store("other-campaign");
     const fs::path file = variant("renamed", "name: tiny", "name: tiny-other");

@@ -65,6 +65,20 @@ TEST_SUITE("optimize") {
     CHECK(on.choice.distance_to_reference < 1e-6);
   }
 
+  TEST_CASE("a reference outside the box: the choice is the nearest point of the solution set inside it") {
+    // x1 + x2 = 0.5 crosses the box from (1, -0.5) to (-0.5, 1); from (3, -2) the line's nearest
+    // point (2.75, -2.25) lies outside, so the box's end of the line is the choice.
+    const PolynomialModel m = model_of("linear", {0.0, 1.0, 1.0}, 2);
+    OptimizeOptions o;
+    o.target = 0.5;
+    o.reference_coded = {3.0, -2.0};
+    const OptimizeResult r = optimize_to_target(m, o);
+    CHECK(r.choice.coded[0] == doctest::Approx(1.0).epsilon(1e-6));
+    CHECK(r.choice.coded[1] == doctest::Approx(-0.5).epsilon(1e-6));
+    for (const auto& p : r.samples)
+      for (const double x : p.coded) CHECK(std::abs(x) <= 1.0 + 1e-9);
+  }
+
   TEST_CASE("an unreachable target is reported, with the closest point of the box") {
     const PolynomialModel m = model_of("linear", {1.0, 2.0, -1.0}, 2);
     OptimizeOptions o;

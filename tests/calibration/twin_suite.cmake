@@ -73,6 +73,14 @@ if(NOT assumed_report MATCHES "not computed")
 endif()
 expect_refused("a candidate listed twice" "'stiffness' is listed twice" ${PROGRAM} diagnose "${WORK_DIR}/case-003/measurements.yaml"
                --simulator analytic --out "${units_dir}/twice2" --candidates stiffness,stiffness --quiet)
+# Options checked before anything is simulated: a candidate not in the catalog, an --sd that is
+# not one positive number or names no measured observable.
+expect_refused("an unknown candidate" "'capilary' is not in this simulator's catalog" ${PROGRAM} diagnose
+               "${WORK_DIR}/case-003/measurements.yaml" --simulator analytic --out "${units_dir}/typo" --candidates capilary --quiet)
+expect_refused("an sd of 0" "give one sd > 0" ${PROGRAM} diagnose "${units_dir}/no_sd.yaml" --simulator analytic --out "${units_dir}/sd0"
+               --sd repose_angle=0 --quiet)
+expect_refused("an sd of nothing measured" "--sd repose_angel: no measurement" ${PROGRAM} diagnose "${units_dir}/no_sd.yaml"
+               --simulator analytic --out "${units_dir}/sd-typo" --sd repose_angle=0.7 --sd repose_angel=0.7 --quiet)
 expect_refused("a twin without measurement noise" "--noise must be > 0"
                ${PROGRAM} twin generate --simulator analytic --cases 1 --noise 0 --out "${units_dir}/no-noise" --quiet)
 # A diagnosis suite with a key given twice is refused, naming it; the embedded DEM suite loads
@@ -82,6 +90,16 @@ file(WRITE "${units_dir}/repeated.yaml" "name: repeated\nsettings:\n  rod-drop: 
                                         "  - experiment: rod-drop\n    observables: [insertion_depth]\n")
 expect_refused("a suite with a repeated key" "repeated.yaml:3:[0-9]+: settings.rod-drop.scale: given twice"
                ${PROGRAM} diagnose "${units_dir}/measured.yaml" --suite "${units_dir}/repeated.yaml" --out "${units_dir}/out2" --quiet)
+# A setting on a key a candidate effect sets (the baseline's runs would have the effect), or a
+# condition on a calibration parameter (theta overwrites it), is refused, naming it.
+file(WRITE "${units_dir}/owned.yaml" "name: owned\nsettings:\n  rod-drop: {scale: 0.1, base_roughness: 0.5}\ngroups:\n"
+                                     "  - experiment: rod-drop\n    observables: [insertion_depth]\n")
+expect_refused("a suite setting an effect's key" "owned.yaml:3:[0-9]+: settings.rod-drop.base_roughness: 'base_roughness' is set by the base-roughness candidate"
+               ${PROGRAM} diagnose "${units_dir}/measured.yaml" --suite "${units_dir}/owned.yaml" --out "${units_dir}/out3" --quiet)
+file(WRITE "${units_dir}/theta.yaml" "name: theta\ngroups:\n  - experiment: rod-drop\n    conditions: [{steel_friction: 0.5}]\n"
+                                     "    observables: [insertion_depth]\ncalibration:\n  - {parameter: steel_friction, low: 0.3, high: 0.9}\n")
+expect_refused("a suite condition on a calibration parameter" "theta.yaml:4:[0-9]+: groups\\[0\\].conditions\\[0\\].steel_friction: 'steel_friction' is a calibration parameter"
+               ${PROGRAM} diagnose "${units_dir}/measured.yaml" --suite "${units_dir}/theta.yaml" --out "${units_dir}/out4" --quiet)
 file(MAKE_DIRECTORY "${units_dir}/embedded/runs.sqlite")
 execute_process(COMMAND ${PROGRAM} diagnose "${units_dir}/measured.yaml" --out "${units_dir}/embedded" --quiet
                 RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -101,6 +119,9 @@ set(repeat_dir "${WORK_DIR}-repeats")
 file(REMOVE_RECURSE "${repeat_dir}")
 run_step(${PROGRAM} twin generate --simulator analytic --repeats 3 --cases 1 --seed 424242 --out "${repeat_dir}")
 run_step(${PROGRAM} twin diagnose "${repeat_dir}" --ablation --bootstrap 0 --no-confirm --quiet)
+# The same draw again (as after a kill) leaves the unchanged measurements, and so the diagnosis
+# that --resume keeps below, alone.
+run_step(${PROGRAM} twin generate --simulator analytic --repeats 3 --cases 1 --seed 424242 --out "${repeat_dir}")
 # An ablation of another method revision is removed by a --resume without --ablation (it would
 # be scored beside the current diagnosis), the current diagnosis kept.
 file(READ "${repeat_dir}/case-001/ablation/diagnosis.json" ablation_json)
@@ -111,6 +132,15 @@ run_step(${PROGRAM} twin diagnose "${repeat_dir}" --bootstrap 0 --no-confirm --q
 file(READ "${repeat_dir}/case-001/diagnosis/report.md" kept)
 if(EXISTS "${repeat_dir}/case-001/ablation" OR NOT kept STREQUAL "kept by --resume\n")
   message(FATAL_ERROR "twin diagnose --resume kept an ablation of another method revision, or redid a current diagnosis")
+endif()
+# A diagnosis made with other options (here another bootstrap) is redone by --resume, and the
+# options are in its JSON.
+run_step(${PROGRAM} twin diagnose "${repeat_dir}" --bootstrap 1 --no-confirm --quiet --resume)
+file(READ "${repeat_dir}/case-001/diagnosis/report.md" redone)
+file(READ "${repeat_dir}/case-001/diagnosis/diagnosis.json" redone_json)
+string(JSON recorded_bootstrap GET "${redone_json}" settings bootstrap)
+if(redone STREQUAL "kept by --resume\n" OR NOT recorded_bootstrap EQUAL 1)
+  message(FATAL_ERROR "twin diagnose --resume kept a diagnosis made with other options (bootstrap recorded: ${recorded_bootstrap})")
 endif()
 file(READ "${repeat_dir}/case-001/diagnosis/diagnosis.json" repeat_diagnosis)
 if(NOT repeat_diagnosis MATCHES "\"sd_from_repeats\": true" OR repeat_diagnosis MATCHES "\"sd_from_repeats\": false"
@@ -125,9 +155,24 @@ file(READ "${repeat_dir}/case-001/diagnosis/diagnosis.json" older_diagnosis)
 if(older_diagnosis MATCHES "\"sd_from_repeats\": true" OR NOT older_diagnosis MATCHES "give an instrument's sd")
   message(FATAL_ERROR "an older twin folder's sd was taken as that of the repeats:\n${older_diagnosis}")
 endif()
+# A diagnosis older than its case's measurements (drawn again) is not scored.
+file(TOUCH "${repeat_dir}/case-001/measurements.yaml")
+expect_refused("scoring a diagnosis older than its measurements" "older than the case's measurements"
+               ${PROGRAM} twin score "${repeat_dir}")
 expect_refused("generating into an older twin folder with repeats" "differs in: sd_of_repeats"
                ${PROGRAM} twin generate --simulator analytic --repeats 3 --cases 1 --seed 424242 --out "${repeat_dir}")
 file(REMOVE_RECURSE "${repeat_dir}")
+# --candidates limits the effects the hidden truths use (decoys aside); another list is another draw.
+set(limited_dir "${WORK_DIR}-limited")
+file(REMOVE_RECURSE "${limited_dir}")
+run_step(${PROGRAM} twin generate --simulator analytic --cases 6 --seed 424242 --candidates stiffness --out "${limited_dir}")
+file(READ "${limited_dir}/sealed/answers.json" limited_answers)
+if(limited_answers MATCHES "\"(psd|capillary|rolling-epsd|plasticity|base-roughness)\"" OR NOT limited_answers MATCHES "\"stiffness\"")
+  message(FATAL_ERROR "twin generate --candidates stiffness drew other effects:\n${limited_answers}")
+endif()
+expect_refused("another --candidates into the same folder" "differs in: candidates"
+               ${PROGRAM} twin generate --simulator analytic --cases 6 --seed 424242 --out "${limited_dir}")
+file(REMOVE_RECURSE "${limited_dir}")
 run_step(${PROGRAM} twin generate --simulator analytic --seed-noise 0.5 --cases 1 --seed 424242 --out "${quiet_dir}")
 file(READ "${quiet_dir}/twin.json" quiet_setup)
 string(JSON recorded GET "${quiet_setup}" seed_noise)
@@ -140,7 +185,7 @@ file(READ "${quiet_dir}/case-001/diagnosis/diagnosis.json" quiet_diagnosis)
 if(NOT quiet_diagnosis MATCHES "seed noise x 0.5")
   message(FATAL_ERROR "twin diagnose did not use the stand-in's recorded seed noise")
 endif()
-foreach(refused "twin;diagnose;${quiet_dir};--seed-noise;2" "twin;generate;--simulator;dem;--seed-noise;2;--cases;1;--out;${quiet_dir}-dem")
+foreach(refused "twin;diagnose;${quiet_dir};--seed-noise;2" "twin;generate;--simulator;analytic;--bootstrap;5;--cases;1;--out;${quiet_dir}-b" "twin;generate;--simulator;dem;--seed-noise;2;--cases;1;--out;${quiet_dir}-dem")
   execute_process(COMMAND ${PROGRAM} ${refused} RESULT_VARIABLE status OUTPUT_QUIET ERROR_QUIET)
   if(status EQUAL 0)
     message(FATAL_ERROR "accepted: ${refused}")

@@ -133,6 +133,42 @@ DiagnosisSuite load_diagnosis_suite(const std::filesystem::path& file) {
   } else {
     suite.calibration = dx::paper_calibration_parameters();
   }
+  for (std::size_t a = 0; a < suite.calibration.size(); ++a)
+    for (std::size_t b = 0; b < a; ++b)
+      if (suite.calibration[a].name == suite.calibration[b].name)
+        r.fail(root["calibration"][a], fmt::format("calibration[{}]", a), fmt::format("'{}' is listed twice", suite.calibration[a].name));
+  for (std::size_t a = 0; a < suite.groups.size(); ++a)
+    for (std::size_t b = 0; b < a; ++b)
+      if (suite.groups[a].experiment == suite.groups[b].experiment && suite.groups[a].condition_text() == suite.groups[b].condition_text())
+        r.fail(root["groups"], "groups", fmt::format("{} at {} is given twice", suite.groups[a].experiment,
+                                                     suite.groups[a].conditions.empty() ? "the settings" : suite.groups[a].condition_text()));
+  // A setting or condition on a calibration parameter would be overwritten by theta in every
+  // run; one on a key that a candidate effect sets would put the effect into the baseline's runs,
+  // which every candidate reuses as its runs at "off".
+  const auto why_not = [&](const std::string& key, const YAML::Node& value) -> std::string {
+    for (const auto& p : suite.calibration)
+      if (p.name == key) return "a calibration parameter: the diagnosis sets it in every run";
+    static const std::vector<std::pair<std::string, std::string>> set_by_effect{
+        {"size_distribution", "psd"},           {"sieve_classes", "psd"},         {"rolling_damping_ratio", "rolling-epsd"},
+        {"liquid_bridge_volume_ratio", "capillary"}, {"plasticity_ratio", "plasticity"}, {"base_roughness", "base-roughness"}};
+    for (const auto& [owned, effect] : set_by_effect)
+      if (owned == key) return fmt::format("set by the {} candidate: the baseline's runs would have the effect", effect);
+    if (key == "rolling_model" && value.IsScalar() && value.as<std::string>() == "epsd")
+      return "epsd rolling is the rolling-epsd candidate: the baseline's runs would have the effect";
+    return "";
+  };
+  const auto check_keys = [&](const YAML::Node& map, const std::string& where) {
+    if (!map || !map.IsMap()) return;
+    for (const auto& kv : map) {
+      const auto key = kv.first.as<std::string>();
+      if (const std::string why = why_not(key, kv.second); !why.empty()) r.fail(kv.first, where + "." + key, fmt::format("'{}' is {}", key, why));
+    }
+  };
+  if (const YAML::Node settings = root["settings"]; settings && settings.IsMap())
+    for (const auto& kv : settings) check_keys(kv.second, "settings." + kv.first.as<std::string>());
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    if (const YAML::Node conditions = groups[g]["conditions"]; conditions && conditions.IsSequence())
+      for (std::size_t c = 0; c < conditions.size(); ++c) check_keys(conditions[c], fmt::format("groups[{}].conditions[{}]", g, c));
   if (const YAML::Node design = root["design"]) {
     r.only(design, "design", {"runs_per_dimension", "min_runs"});
     suite.runs_per_dimension = r.integer_or(design, "design", "runs_per_dimension", 10, 1, 1000);

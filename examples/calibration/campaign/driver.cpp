@@ -132,6 +132,11 @@ std::optional<CsvTable> paper_table(const Campaign& c, const char* name) {
 
 fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& display, const DriverOptions& options) {
   const fs::path& out = options.out;
+  // What an earlier run wrote here describes that run (another campaign file, or one stopped at
+  // another stage or by a failure): removed, and written again from the store as each stage is
+  // reached, so the folder never shows one run's tables beside another's report.
+  for (const char* earlier : {"report.md", "report.html", "runs.csv"}) fs::remove(out / earlier);
+  for (const char* earlier : {"tables", "figures"}) fs::remove_all(out / earlier);
   fs::create_directories(out / "figures");
   fs::create_directories(out / "tables");
   Report report;

@@ -57,7 +57,7 @@ struct SimulatorSession {
 
 // `seed_noise`: the stand-in's seed-to-seed noise as a multiple of its own (analytic only).
 SimulatorSession open_simulator(const std::string& kind, const std::optional<std::string>& suite_file, const fs::path& store_directory,
-                                int jobs, bool quiet, double seed_noise = 1.0) {
+                                int jobs, bool quiet, double seed_noise = 1.0, bool retry_failed = false) {
   SimulatorSession s;
   s.kind = kind;
   if (kind == "analytic") {
@@ -74,8 +74,12 @@ SimulatorSession open_simulator(const std::string& kind, const std::optional<std
   s.suite = campaign::load_diagnosis_suite(s.suite_file);
   s.store = std::make_unique<campaign::RunStore>(store_directory / "runs.sqlite", campaign::program_build());
   const int interrupted = s.store->requeue_interrupted();
+  // A run stored as failed is otherwise final: its point counts as unmeasured in every later
+  // diagnosis (a failure from outside the run, a full disk say, is worth another try).
+  const int retried = retry_failed ? s.store->requeue_failed() : 0;
   s.display = std::make_unique<campaign::ProgressDisplay>(quiet);
   if (interrupted > 0) s.display->message(fmt::format("{} run(s) were in flight when the last command stopped; they are redone", interrupted));
+  if (retried > 0) s.display->message(fmt::format("{} run(s) stored as failed are simulated again (--retry-failed)", retried));
   s.executor = std::make_unique<campaign::ProcessExecutor>(jobs, store_directory / "scratch");
   s.runner = std::make_unique<campaign::Runner>(*s.store, *s.executor, *s.display);
   s.simulator = std::make_unique<campaign::DemSimulator>(s.suite, *s.runner);
@@ -93,33 +97,50 @@ void print_run_counts(const SimulatorSession& session) {
   }
 }
 
+// --candidates: effects of `catalog`, each once; checked before anything is simulated.
+std::vector<std::string> effect_list(const std::string& list, const std::vector<dx::Effect>& catalog) {
+  std::vector<std::string> names = cli::split_list(list);
+  std::set<std::string> named;
+  std::string known;
+  for (const auto& effect : catalog) known += (known.empty() ? "" : ", ") + effect.name;
+  for (const auto& name : names) {
+    if (!named.insert(name).second) throw cli::UsageError(fmt::format("--candidates: '{}' is listed twice", name));
+    if (std::none_of(catalog.begin(), catalog.end(), [&](const dx::Effect& e) { return e.name == name; }))
+      throw cli::UsageError(fmt::format("--candidates: '{}' is not in this simulator's catalog ({})", name, known));
+  }
+  return names;
+}
+
 dx::DiagnosisOptions diagnosis_options(const cli::Arguments& args, const SimulatorSession& session) {
   dx::DiagnosisOptions o;
   o.seed = args.seed("seed", 1);
   o.runs_per_dimension = args.integer("runs-per-dimension", session.suite.runs_per_dimension, 1, 1000);
   o.min_runs = args.integer("min-runs", session.suite.min_runs, 3, 100000);
   o.bootstrap = args.integer("bootstrap", 200, 0, 100000);
-  if (const auto list = args.value("candidates")) {
-    o.candidates = cli::split_list(*list);
-    std::set<std::string> named;
-    for (const auto& candidate : o.candidates)
-      if (!named.insert(candidate).second) throw cli::UsageError(fmt::format("--candidates: '{}' is listed twice", candidate));
-  }
+  if (const auto list = args.value("candidates")) o.candidates = effect_list(*list, session.simulator->effects());
   if (!args.flag("quiet")) o.progress = [](const std::string& line) { fmt::print(stderr, "diagnose: {}\n", line); };
   return o;
 }
 
+// The options of every verb that simulates (diagnose, twin generate, twin diagnose).
 std::vector<cli::OptionSpec> simulator_options() {
   return {{"simulator", true, "dem (the DEM experiments, default) or analytic (the fast stand-in)"},
           {"suite", true, "DEM diagnosis suite (YAML; default: the embedded small suite)"},
           {"jobs", true, "simulations at once (default: the number of cores)"},
-          {"seed", true, "seed of the designs and fits (default 1)"},
-          {"runs-per-dimension", true, "emulator design runs per model parameter (default: the suite's)"},
-          {"min-runs", true, "fewest design runs per model (default: the suite's)"},
-          {"bootstrap", true, "bootstrap replicates of the measurement noise (default 200)"},
-          {"candidates", true, "comma-separated effects to consider (default: the whole catalog)"},
+          {"retry-failed", false, "simulate again the runs the store holds as failed (otherwise they count as unmeasured)"},
           {"seed-noise", true, "analytic only: the stand-in's seed-to-seed noise as a multiple of its own (default 1)"},
           {"quiet", false, "no progress lines"}};
+}
+
+// The options of the verbs that diagnose (diagnose, twin diagnose).
+std::vector<cli::OptionSpec> diagnosis_option_specs() {
+  auto spec = simulator_options();
+  spec.insert(spec.end(), {{"seed", true, "seed of the designs and fits (default 1)"},
+                           {"runs-per-dimension", true, "emulator design runs per model parameter (default: the suite's)"},
+                           {"min-runs", true, "fewest design runs per model (default: the suite's)"},
+                           {"bootstrap", true, "bootstrap replicates of the measurement noise (default 200)"},
+                           {"candidates", true, "comma-separated effects to consider (default: the whole catalog)"}});
+  return spec;
 }
 
 // --seed-noise (default 1), refused below 0.
@@ -161,6 +182,7 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
   const ex::ObservableFile observed = ex::read_observable_file(file);
   std::vector<dx::Measurement> measurements;
   int from_repeats = 0;
+  std::vector<bool> sd_used(assumed_sd.size(), false);  // an --sd that names no measurement is a typo
   for (const auto& record : observed.records)
     for (const auto& o : record.observables) {
       std::vector<const dx::ObservableId*> matches;
@@ -182,6 +204,8 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
         throw InputError(fmt::format("{}: {} of {} matches {} observables of the simulator ({}, {}, ...); state its conditions", file.string(),
                                      o.name, record.experiment, matches.size(), matches[0]->label(), matches[1]->label()));
       dx::Measurement m{*matches[0], o.estimate.value, o.estimate.sd, std::max(1, o.estimate.n), o.estimate.lower_bound};
+      const auto names_this = [&](const std::string& name) { return name == m.id.observable || name == m.id.label(); };
+      for (std::size_t a = 0; a < assumed_sd.size(); ++a) sd_used[a] = sd_used[a] || names_this(assumed_sd[a].first);
       if (!only.empty() && std::find(only.begin(), only.end(), m.id.label()) == only.end() &&
           std::find(only.begin(), only.end(), m.id.observable) == only.end())
         continue;
@@ -207,17 +231,20 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
         throw InputError(fmt::format("{}: {}/{}: the file gives it in '{}', the simulator reports it in '{}': convert the measurement",
                                      file.string(), record.experiment, o.name, o.unit, m.id.unit));
       m.id.unit = o.unit;
-      if (!(m.sd > 0.0)) {
-        for (const auto& [name, sd] : assumed_sd)
-          if (name == m.id.observable || name == m.id.label()) {
-            m.sd = sd;
-            notes.push_back(fmt::format("{}: the measurement file gives no sd; sd {} {} is assumed (--sd), not measured", m.id.label(), sd,
-                                        o.unit));
-          }
-        if (!(m.sd > 0.0))
-          throw InputError(fmt::format("{}: {}/{}: no sd; the diagnosis needs one: give it with --sd {}=VALUE", file.string(), record.experiment,
-                                       o.name, o.name));
+      const bool file_sd = m.sd > 0.0;
+      for (std::size_t a = 0; a < assumed_sd.size(); ++a) {
+        const auto& [name, sd] = assumed_sd[a];
+        if (!names_this(name)) continue;
+        if (file_sd) {
+          notes.push_back(fmt::format("{}: the measurement file gives its sd ({} {}): --sd {}={} is not used", m.id.label(), m.sd, o.unit, name, sd));
+          continue;
+        }
+        m.sd = sd;
+        notes.push_back(fmt::format("{}: the measurement file gives no sd; sd {} {} is assumed (--sd), not measured", m.id.label(), sd, o.unit));
       }
+      if (!(m.sd > 0.0))
+        throw InputError(fmt::format("{}: {}/{}: no sd; the diagnosis needs one: give it with --sd {}=VALUE", file.string(), record.experiment,
+                                     o.name, o.name));
       if (m.repeats > 1 && std::isfinite(o.estimate.sd) && o.estimate.sd > 0.0) {
         // The file's sd is that of the repeats (experiments.md), the reported value their mean;
         // the repeats' scatter holds the test's own, so the seed noise is not added to it (only
@@ -228,6 +255,10 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
       }
       measurements.push_back(m);
     }
+  for (std::size_t a = 0; a < assumed_sd.size(); ++a)
+    if (!sd_used[a])
+      throw cli::UsageError(fmt::format("--sd {}: no measurement in {} is of that observable (give a name or a label of a measured one)",
+                                        assumed_sd[a].first, file.string()));
   if (from_repeats > 0)
     notes.push_back(sd_of_repeats ? fmt::format("{}: {} measurement(s) give the sd of their n > 1 repeats: that spread holds the test's own "
                                                 "scatter, so the simulator's seed noise is not added to their variance, only a floor of it "
@@ -329,12 +360,13 @@ struct TwinSetup {
   bool sd_of_repeats = true;
 };
 
-json::Value read_json(const fs::path& file) {
+std::string read_text(const fs::path& file) {
   std::ifstream in(file);
   if (!in) throw InputError(fmt::format("{}: cannot read", file.string()));
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return json::parse(text, file.string());
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
+
+json::Value read_json(const fs::path& file) { return json::parse(read_text(file), file.string()); }
 
 // Whether a twin.json's measurement files give the sd of their repeats (the eighteenth session
 // on) or, written before, the instrument's sd; without repeats the two are the same.
@@ -343,6 +375,33 @@ bool holds_sd_of_repeats(const json::Value& twin) {
   if (!repeats || repeats->as_number("repeats") <= 1) return true;
   const json::Value* flag = twin.find("sd_of_repeats");
   return flag && flag->as_bool("sd_of_repeats");
+}
+
+// Why `folder/report/diagnosis.json` is no current diagnosis of the case's measurements, or
+// empty when it is one: missing, older than the measurements, of another method revision, or
+// (given `settings`) made with other options.
+std::string stale_because(const fs::path& folder, const fs::path& report, const json::Value* settings) {
+  const fs::path file = folder / report / "diagnosis.json";
+  if (!fs::exists(file)) return "not diagnosed";
+  if (fs::last_write_time(file) < fs::last_write_time(folder / "measurements.yaml")) return "older than the case's measurements";
+  try {
+    const json::Value root = read_json(file);
+    const json::Value* revision = root.find("method_revision");
+    if (!revision || revision->kind() != json::Value::Kind::number || revision->as_number("method_revision") != dx::method_revision)
+      return fmt::format("not of method revision {}", dx::method_revision);
+    const json::Value* then = root.find("settings");
+    if (settings && !(then && *then == *settings)) return "made with other options";
+  } catch (const std::exception& e) {
+    return fmt::format("unreadable ({})", e.what());
+  }
+  return "";
+}
+
+// The settings a diagnosis.json records for these options (stale_because compares them).
+json::Value recorded_settings(const dx::DiagnosisOptions& options, bool confirm) {
+  json::Value settings = dx::settings_json(options);
+  settings.set("confirm", json::Value(confirm));
+  return settings;
 }
 
 TwinSetup read_setup(const fs::path& directory) {
@@ -358,6 +417,8 @@ TwinSetup read_setup(const fs::path& directory) {
 
 int twin_generate(std::span<const std::string> raw) {
   auto spec = simulator_options();
+  spec.push_back({"seed", true, "seed of the draw: truths, noise, repeats (default 1)"});
+  spec.push_back({"candidates", true, "comma-separated effects the hidden truths may use (default: the whole catalog)"});
   spec.push_back({"cases", true, "twin cases to draw (default 20)"});
   spec.push_back({"out", true, "twin folder to write (required)"});
   spec.push_back({"noise", true, "measurement sd as a fraction of each observable's spread over the box (default 0.08)"});
@@ -380,7 +441,9 @@ int twin_generate(std::span<const std::string> raw) {
   options.repeats = args.integer("repeats", 1, 1, 1000);
   const std::string simulator_kind = args.value("simulator").value_or("dem");
   // A folder that holds another draw keeps its cases and diagnoses, which a later score would
-  // read against the new answers: refused (the same draw again, e.g. after a kill, goes on).
+  // read against the new answers: refused (the same draw again, e.g. after a kill, goes on,
+  // with the suite the folder holds, not this build's embedded one).
+  std::optional<std::string> suite_file = args.value("suite");
   if (fs::exists(out / "twin.json")) {
     const json::Value earlier = read_json(out / "twin.json");
     // A key an older twin.json lacks had its default then (repeats came later).
@@ -406,6 +469,11 @@ int twin_generate(std::span<const std::string> raw) {
     check(same("noise_fraction", options.noise_fraction, 0.08), "noise");
     check(same("noise_runs", options.noise_reference_runs, 16), "noise-runs");
     check(same("repeats", options.repeats, 1), "repeats");
+    // The effects the truths may use: none recorded is the whole catalog.
+    std::vector<std::string> effects_then;
+    if (const json::Value* e = earlier.find("effects"))
+      for (const auto& item : e->items("effects")) effects_then.push_back(item.as_string("effects"));
+    check(effects_then == (args.value("candidates") ? cli::split_list(*args.value("candidates")) : std::vector<std::string>{}), "candidates");
     // With repeats, an older folder's files hold the instrument's sd, a new one's the repeats' own.
     check(options.repeats <= 1 || holds_sd_of_repeats(earlier), "sd_of_repeats");
     check(simulator_kind != "analytic" || same("seed_noise", seed_noise_option(args), 1.0), "seed-noise");
@@ -413,17 +481,19 @@ int twin_generate(std::span<const std::string> raw) {
       throw InputError(fmt::format("{}: this folder holds another twin suite (its twin.json differs in: {}); generate into a new folder "
                                    "(copy runs.sqlite there to reuse its simulations)",
                                    out.string(), differs));
+    if (!suite_file && !suite_then.empty()) suite_file = suite_then;
   }
   fs::create_directories(out);
   const double seed_noise = seed_noise_option(args);
-  SimulatorSession session = open_simulator(simulator_kind, args.value("suite"), out, args.integer("jobs", default_jobs(), 1, 4096),
-                                            args.flag("quiet"), seed_noise);
+  SimulatorSession session = open_simulator(simulator_kind, suite_file, out, args.integer("jobs", default_jobs(), 1, 4096),
+                                            args.flag("quiet"), seed_noise, args.flag("retry-failed"));
+  if (const auto list = args.value("candidates")) options.effects = effect_list(*list, session.simulator->effects());
   // DEM truths go to a run store of their own under sealed/, beside the answers: the folder's
   // runs.sqlite, which twin diagnose opens, then holds design runs only.
   std::optional<SimulatorSession> truths;
   if (session.runner)
     truths.emplace(open_simulator(simulator_kind, session.suite_file.string(), out / "sealed", args.integer("jobs", default_jobs(), 1, 4096),
-                                  args.flag("quiet"), seed_noise));
+                                  args.flag("quiet"), seed_noise, args.flag("retry-failed")));
   const auto cases = dx::generate_twins(*session.simulator, options, truths ? truths->simulator.get() : nullptr);
   const auto sd = dx::twin_measurement_sd(*session.simulator, options);
   json::Value answers = json::Value::array();
@@ -432,10 +502,13 @@ int twin_generate(std::span<const std::string> raw) {
     answers.push_back(answer_json(c.answer, parameters));
     const fs::path folder = out / case_name(c.answer.index);
     fs::create_directories(folder);
-    ex::write_observable_file(measurement_file(c.measurements, fmt::format("twin {} of seed {}: measurements with noise (sd = {} x the spread over the box){}",
-                                                                          case_name(c.answer.index), options.seed, options.noise_fraction,
-                                                                          options.repeats > 1 ? fmt::format(", each the mean of {} repeats", options.repeats) : "")),
-                              folder / "measurements.yaml");
+    const ex::ObservableFile file = measurement_file(c.measurements, fmt::format("twin {} of seed {}: measurements with noise (sd = {} x the spread over the box){}",
+                                                                             case_name(c.answer.index), options.seed, options.noise_fraction,
+                                                                             options.repeats > 1 ? fmt::format(", each the mean of {} repeats", options.repeats) : ""));
+    // The same draw again (after a kill) leaves an unchanged file alone: its diagnosis, newer
+    // than it, stays current.
+    const fs::path measurements_path = folder / "measurements.yaml";
+    if (!fs::exists(measurements_path) || read_text(measurements_path) != ex::format_observable_file(file)) ex::write_observable_file(file, measurements_path);
   }
   fs::create_directories(out / "sealed");
   json::write_file(out / "sealed" / "answers.json", answers);
@@ -455,6 +528,11 @@ int twin_generate(std::span<const std::string> raw) {
   setup.set("repeats", json::Value(options.repeats));
   setup.set("noise_runs", json::Value(options.noise_reference_runs));
   setup.set("sd_of_repeats", json::Value(true));
+  if (!options.effects.empty()) {
+    json::Value effects = json::Value::array();
+    for (const auto& e : options.effects) effects.push_back(json::Value(e));
+    setup.set("effects", effects);
+  }
   json::Value noise = json::Value::object();
   const auto ids = session.simulator->observables();
   for (std::size_t k = 0; k < ids.size(); ++k) noise.set(ids[k].label(), json::Value(sd[k]));
@@ -479,6 +557,7 @@ dx::Diagnosis run_diagnosis(dx::EmulatorSet& emulators, const std::vector<dx::Me
                             bool confirm, const fs::path& out, std::uint64_t seed, const std::vector<std::string>& input_notes) {
   dx::Diagnosis d = dx::diagnose(emulators, measurements, options);
   d.input_notes = input_notes;
+  d.settings.set("confirm", json::Value(confirm));
   if (confirm) dx::confirm(emulators, d, seed + 424242);
   if (!dx::confirmation_agrees(d))
     fmt::print("warning: not confirmed: a real run at the {}'s optimum gives G = {:.3g}, the emulators {:.3g} (report.md says more)\n",
@@ -488,7 +567,7 @@ dx::Diagnosis run_diagnosis(dx::EmulatorSet& emulators, const std::vector<dx::Me
 }
 
 int twin_diagnose(std::span<const std::string> raw) {
-  auto spec = simulator_options();
+  auto spec = diagnosis_option_specs();
   spec.push_back({"ablation", false, "also diagnose each case from its repose-angle measurements alone"});
   spec.push_back({"no-confirm", false, "skip the confirmatory simulations"});
   spec.push_back({"resume", false, "keep the cases already diagnosed (their diagnosis.json written after measurements.yaml)"});
@@ -503,7 +582,8 @@ int twin_diagnose(std::span<const std::string> raw) {
   if (args.has("simulator") || args.has("suite") || args.has("seed-noise"))
     throw cli::UsageError("twin diagnose: the simulator is the one twin generate used (twin.json)");
   SimulatorSession session = open_simulator(setup.simulator, setup.suite.empty() ? std::nullopt : std::optional<std::string>(setup.suite), directory,
-                                            args.integer("jobs", default_jobs(), 1, 4096), args.flag("quiet"), setup.seed_noise);
+                                            args.integer("jobs", default_jobs(), 1, 4096), args.flag("quiet"), setup.seed_noise,
+                                            args.flag("retry-failed"));
   const dx::DiagnosisOptions options = diagnosis_options(args, session);
   dx::EmulatorSet emulators(*session.simulator, options);
   const auto ids = session.simulator->observables();
@@ -511,28 +591,21 @@ int twin_diagnose(std::span<const std::string> raw) {
   for (const auto& entry : fs::directory_iterator(directory))
     if (entry.is_directory() && entry.path().filename().string().starts_with("case-")) folders.push_back(entry.path());
   std::sort(folders.begin(), folders.end());
+  dx::DiagnosisOptions ablation = options;
+  ablation.bootstrap = 0;
   // A report is written whole at its case's end, so a diagnosis.json newer than the case's
-  // measurements is a finished diagnosis of them; one of another method revision (or none, or
-  // unreadable) is redone, so a suite's cases are all diagnosed alike.
-  const auto diagnosed = [](const fs::path& folder, const fs::path& report) {
-    const fs::path file = folder / report / "diagnosis.json";
-    if (!fs::exists(file) || fs::last_write_time(file) < fs::last_write_time(folder / "measurements.yaml")) return false;
-    try {
-      const json::Value* revision = read_json(file).find("method_revision");
-      return revision && revision->kind() == json::Value::Kind::number && revision->as_number("method_revision") == dx::method_revision;
-    } catch (const std::exception&) {
-      return false;
-    }
-  };
+  // measurements is a finished diagnosis of them; one of another method revision or other
+  // options (or none, or unreadable) is redone, so a suite's cases are all diagnosed alike.
+  const json::Value settings = recorded_settings(options, !args.flag("no-confirm")), ablation_settings = recorded_settings(ablation, false);
   for (const auto& folder : folders) {
-    // An ablation of another revision (or older than the measurements), not redone without
-    // --ablation, would be scored beside this revision's diagnosis.
-    const bool ablation_current = diagnosed(folder, "ablation");
-    if (!args.flag("ablation") && fs::exists(folder / "ablation") && !ablation_current) {
+    // An ablation not current, not redone without --ablation, would be scored beside this
+    // diagnosis.
+    const std::string ablation_stale = stale_because(folder, "ablation", &ablation_settings);
+    if (!args.flag("ablation") && fs::exists(folder / "ablation") && !ablation_stale.empty()) {
       fs::remove_all(folder / "ablation");
-      fmt::print("{}: its ablation was of another method revision: removed (diagnose with --ablation to redo it)\n", folder.filename().string());
+      fmt::print("{}: its ablation was {}: removed (diagnose with --ablation to redo it)\n", folder.filename().string(), ablation_stale);
     }
-    if (args.flag("resume") && diagnosed(folder, "diagnosis") && (!args.flag("ablation") || ablation_current)) {
+    if (args.flag("resume") && stale_because(folder, "diagnosis", &settings).empty() && (!args.flag("ablation") || ablation_stale.empty())) {
       fmt::print("{}: diagnosed before (kept)\n", folder.filename().string());
       continue;
     }
@@ -547,8 +620,6 @@ int twin_diagnose(std::span<const std::string> raw) {
       for (const auto& m : measurements)
         if (m.id.observable == "repose_angle") repose.push_back(m);
       if (repose.empty()) throw InputError(fmt::format("{}: no repose_angle measurement for the ablation", folder.string()));
-      dx::DiagnosisOptions ablation = options;
-      ablation.bootstrap = 0;
       const auto a = run_diagnosis(emulators, repose, ablation, false, folder / "ablation", options.seed, notes);
       fmt::print("{}: repose angle alone: {}\n", folder.filename().string(), dx::verdict_label(a.verdict));
     }
@@ -569,12 +640,26 @@ int twin_score(std::span<const std::string> raw) {
   const json::Value answers = read_json(directory / "sealed" / "answers.json");
   std::vector<dx::TwinOutcome> outcomes;
   std::vector<std::vector<std::string>> rows;
+  // Figures over cases diagnosed differently (another revision, other options, or before their
+  // measurements were drawn again) would describe no one method: refused.
+  std::optional<std::pair<std::string, json::Value>> first_settings;
   for (const auto& item : answers.items("answers")) {
     const dx::TwinAnswer answer = answer_from_json(item);
     const fs::path folder = directory / case_name(answer.index);
     const fs::path file = folder / "diagnosis" / "diagnosis.json";
-    if (!fs::exists(file)) throw InputError(fmt::format("{}: no diagnosis (run: tilth-calibrate twin diagnose {})", file.string(), directory.string()));
+    for (const char* report : {"diagnosis", "ablation"}) {
+      if (std::string(report) == "ablation" && !fs::exists(folder / report)) continue;
+      if (const std::string stale = stale_because(folder, report, nullptr); !stale.empty())
+        throw InputError(fmt::format("{}: {} (run: tilth-calibrate twin diagnose {} --resume)", (folder / report / "diagnosis.json").string(), stale,
+                                     directory.string()));
+    }
     const json::Value diagnosis_json = read_json(file);
+    const json::Value* settings = diagnosis_json.find("settings");
+    const json::Value these = settings ? *settings : json::Value();
+    if (!first_settings) first_settings.emplace(case_name(answer.index), these);
+    else if (!(first_settings->second == these))
+      throw InputError(fmt::format("{}: diagnosed with other options than {} (run twin diagnose {} --resume with one set of options)", file.string(),
+                                   first_settings->first, directory.string()));
     // The scorer needs the verdict, the gap and the fitted parameters: rebuilt from the JSON.
     dx::Diagnosis d;
     d.verdict = dx::verdict_from_json(diagnosis_json);
@@ -703,12 +788,15 @@ int diagnose(Arguments raw) {
       const auto& kv = raw[++i];
       const auto eq = kv.find('=');
       if (eq == std::string::npos) throw cli::UsageError(fmt::format("diagnose: --sd '{}' is not OBSERVABLE=VALUE", kv));
-      assumed_sd.emplace_back(kv.substr(0, eq), cli::parse_number_list("--sd", kv.substr(eq + 1)).at(0));
+      const auto values = cli::parse_number_list("sd", kv.substr(eq + 1));
+      if (values.size() != 1 || !(values[0] > 0.0))
+        throw cli::UsageError(fmt::format("diagnose: --sd '{}': give one sd > 0 (in the observable's unit)", kv));
+      assumed_sd.emplace_back(kv.substr(0, eq), values[0]);
     } else {
       rest.push_back(raw[i]);
     }
   }
-  auto spec = simulator_options();
+  auto spec = diagnosis_option_specs();
   spec.push_back({"out", true, "output folder: report.md/html, diagnosis.json, figures, the run store (required)"});
   spec.push_back({"only", true, "comma-separated observables (names or labels) to use; default all measured"});
   spec.push_back({"no-confirm", false, "skip the confirmatory simulations at the optima"});

@@ -88,6 +88,10 @@ int run(Arguments raw) {
   if (!args.positional().empty() && args.flag("full"))
     throw cli::UsageError("run: --full chooses the embedded paper-scale campaign; with a campaign file the file sets the scale");
   const auto store_file = out / "runs.sqlite";
+  // A mistyped --out with --resume would start a paper-scale campaign afresh.
+  if (args.flag("resume") && !std::filesystem::exists(store_file))
+    throw cli::UsageError(fmt::format("run --resume: {} does not exist: nothing to resume (check --out; without --resume a campaign starts afresh)",
+                                      store_file.string()));
   if (std::filesystem::exists(store_file) && !args.flag("resume"))
     fmt::print(stderr, "{} exists: its finished runs are reused (use --resume to say so and silence this)\n", store_file.string());
   std::filesystem::create_directories(out);

@@ -589,6 +589,7 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
   Simulator& simulator = emulators.simulator();
   Diagnosis d;
   d.simulator = simulator.describe();
+  d.settings = settings_json(options);
   d.observables = simulator.observables();
   d.measurements = measurements;
   if (measurements.empty()) throw InputError("diagnose: no measurements");

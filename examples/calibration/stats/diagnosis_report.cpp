@@ -61,10 +61,31 @@ std::string describe_verdict(const Verdict& v) {
 
 }  // namespace
 
+json::Value settings_json(const DiagnosisOptions& o) {
+  json::Value x = json::Value::object();
+  x.set("seed", json::Value(static_cast<double>(o.seed)));
+  x.set("runs_per_dimension", json::Value(o.runs_per_dimension));
+  x.set("min_runs", json::Value(o.min_runs));
+  x.set("bootstrap", json::Value(o.bootstrap));
+  x.set("candidates", strings(o.candidates));
+  x.set("adequate_p", json::Value(o.adequate_p));
+  x.set("evidence_bic", json::Value(o.evidence_bic));
+  x.set("ambiguity_bic", json::Value(o.ambiguity_bic));
+  x.set("residual_p", json::Value(o.residual_p));
+  x.set("held_out_veto", json::Value(o.held_out_veto));
+  x.set("implausibility_cutoff", json::Value(o.implausibility_cutoff));
+  x.set("history_samples", json::Value(o.history_samples));
+  x.set("fit_starts", json::Value(o.fit_starts));
+  x.set("try_pairs", json::Value(o.try_pairs));
+  x.set("pair_candidates", json::Value(o.pair_candidates));
+  return x;
+}
+
 json::Value to_json(const Diagnosis& d) {
   json::Value root = json::Value::object();
   root.set("simulator", json::Value(d.simulator));
   root.set("method_revision", json::Value(method_revision));
+  root.set("settings", d.settings);
   root.set("input_notes", strings(d.input_notes));
   json::Value observables = json::Value::array();
   for (const auto& o : d.observables) observables.push_back(json::Value(o.label()));

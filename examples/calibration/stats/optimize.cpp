@@ -129,9 +129,17 @@ OptimizeResult optimize_to_target(const PolynomialModel& model, const OptimizeOp
   };
   result.reference = make_point(reference);
 
+  // The box in coded units: a reference outside it (given so) is still the anchor, but no
+  // search starts there, and no point outside the box is a solution.
+  auto into_box = [](std::vector<double> x) {
+    for (double& v : x) v = std::clamp(v, -1.0, 1.0);
+    return x;
+  };
+  auto in_box = [](const std::vector<double>& x) { return std::all_of(x.begin(), x.end(), [](double v) { return std::abs(v) <= 1.0 + 1e-9; }); };
+
   // The model's range over the box, by local searches from the centre, the corners (few
   // factors) and a seeded Latin hypercube.
-  std::vector<std::vector<double>> range_starts{std::vector<double>(k, 0.0), reference};
+  std::vector<std::vector<double>> range_starts{std::vector<double>(k, 0.0), into_box(reference)};
   if (k <= 6) {
     const Design corners = full_factorial(static_cast<int>(k), 2, 0);
     for (Eigen::Index r = 0; r < corners.runs(); ++r) {
@@ -175,8 +183,9 @@ OptimizeResult optimize_to_target(const PolynomialModel& model, const OptimizeOp
     return result;
   }
 
-  // A point on the surface near `from`: bisection along the segment to whichever extreme lies on
-  // the other side of the target (the surface crosses it there), so every search starts feasible.
+  // A point on the surface near `from` (in the box): bisection along the segment to whichever
+  // extreme lies on the other side of the target (the surface crosses it there), so every search
+  // starts feasible.
   auto crossing_from = [&](const std::vector<double>& from) {
     const double g0 = model.predict_coded(from) - options.target;
     if (std::abs(g0) <= tol) return from;
@@ -201,14 +210,14 @@ OptimizeResult optimize_to_target(const PolynomialModel& model, const OptimizeOp
     opt.add_equality_constraint(on_target, &data, 0.1 * tol);
     std::vector<double> x = start;
     run_nlopt(opt, x);
-    if (std::abs(model.predict_coded(x) - options.target) <= tol) return x;
+    if (in_box(x) && std::abs(model.predict_coded(x) - options.target) <= tol) return x;
     const std::vector<double> fallback = crossing_from(start);  // still on the surface, if not nearest
-    if (std::abs(model.predict_coded(fallback) - options.target) <= tol) return fallback;
+    if (in_box(fallback) && std::abs(model.predict_coded(fallback) - options.target) <= tol) return fallback;
     return std::nullopt;
   };
 
   // The choice: the nearest surface point to the reference, best of several deterministic starts.
-  std::vector<std::vector<double>> starts{reference, crossing_from(reference)};
+  std::vector<std::vector<double>> starts{into_box(reference), crossing_from(into_box(reference))};
   for (auto& s : start_points(k, 24, options.seed ^ 0xc401ceULL)) starts.push_back(crossing_from(s));
   std::optional<SolutionPoint> choice;
   for (const auto& s : starts) {

@@ -297,6 +297,9 @@ struct InformativeObservable {
 
 struct Diagnosis {
   std::string simulator;
+  // The options it ran with (settings_json) and whether it was confirmed by real runs: a
+  // resumed suite keeps a case only when these are the same.
+  json::Value settings;
   // What the diagnosis assumed of its input (an sd given with --sd, a condition not compared,
   // a measurement not used), for the report and the JSON.
   std::vector<std::string> input_notes;
@@ -374,6 +377,9 @@ void confirm(EmulatorSet& emulators, Diagnosis& diagnosis, std::uint64_t seed);
 inline constexpr int method_revision = 1;  // 1: the eighteenth session's (sd of repeats, bootstrap searches)
 
 [[nodiscard]] json::Value to_json(const Diagnosis& diagnosis);
+// The options that decide a diagnosis's outcome (design sizes, seed, bootstrap, candidates,
+// thresholds), as diagnosis.json records them under "settings".
+[[nodiscard]] json::Value settings_json(const DiagnosisOptions& options);
 // The verdict of a diagnosis.json (for scoring twins).
 [[nodiscard]] Verdict verdict_from_json(const json::Value& diagnosis);
 // Markdown report; figures (SVG by gnuplot) are written next to it and linked.
