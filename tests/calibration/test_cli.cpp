@@ -106,6 +106,29 @@ TEST_SUITE("cli") {
     fs::remove_all(dir);
   }
 
+  TEST_CASE("options that would be ignored, and inputs with nothing or too much in them, are refused") {
+    const fs::path dir = calibration_test::scratch_directory("cli-refused");
+    Run r = run(dir, {"design", "bbd", "--factors", "3", "--seed", "4"});
+    CHECK(r.status == 2);
+    CHECK_MESSAGE(r.err.find("no randomness") != std::string::npos, r.err);
+    r = run(dir, {"anova", "--data", data("table5_plackett_burman.csv"), "--factors", "A,B,C,D,E,F,G", "--response", "Y_deg", "--model",
+                  "linear", "--levels", data("table4_factor_levels.csv"), "--hold", "A=0.5"});
+    CHECK(r.status == 2);
+    CHECK_MESSAGE(r.err.find("--hold applies to the figures") != std::string::npos, r.err);
+    const fs::path twice = dir / "levels_twice.csv";
+    write_text_file(twice, read_text_file(data("table4_factor_levels.csv")) + "A,again,-,0.1,0.9\n");
+    r = run(dir, {"anova", "--data", data("table5_plackett_burman.csv"), "--factors", "A,B,C,D,E,F,G", "--response", "Y_deg", "--model",
+                  "linear", "--levels", twice.string()});
+    CHECK(r.status == 1);
+    CHECK_MESSAGE(r.err.find("factor 'A' has two rows (lines 2 and 9)") != std::string::npos, r.err);
+    const fs::path header_only = dir / "header_only.csv";
+    write_text_file(header_only, "run,repose_angle_deg\n");
+    r = run(dir, {"relative-error", "--data", header_only.string(), "--response", "repose_angle_deg", "--measured", "36.03"});
+    CHECK(r.status == 1);
+    CHECK_MESSAGE(r.err.find("no data rows") != std::string::npos, r.err);
+    fs::remove_all(dir);
+  }
+
   TEST_CASE("anova, steepest, optimize and relative-error on the paper's data") {
     const fs::path dir = calibration_test::scratch_directory("cli-paper");
     const std::string pb_json = (dir / "pb.json").string();

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <optional>
 
 #include "cli.hpp"
 #include "tilth_calibrate/csv.hpp"
@@ -35,14 +36,15 @@ std::vector<FactorRange> ranges_from_level_table(const std::string& file, const 
   const std::size_t high_col = pick({"high_level", "high"});
   std::vector<FactorRange> ranges;
   for (const auto& n : names) {
-    bool found = false;
+    std::optional<std::size_t> row;
     for (std::size_t r = 0; r < table.rows.size(); ++r) {
       if (table.rows[r][name_col] != n) continue;
-      ranges.push_back(FactorRange{n, table.number(r, low_col), table.number(r, high_col)});
-      found = true;
-      break;
+      // Two rows for one factor: which levels are meant is not for the program to guess.
+      if (row) throw InputError(fmt::format("{}: factor '{}' has two rows (lines {} and {})", file, n, *row + 2, r + 2));
+      row = r;
     }
-    if (!found) throw InputError(fmt::format("{}: no row for factor '{}'", file, n));
+    if (!row) throw InputError(fmt::format("{}: no row for factor '{}'", file, n));
+    ranges.push_back(FactorRange{n, table.number(*row, low_col), table.number(*row, high_col)});
   }
   return ranges;
 }
@@ -142,6 +144,8 @@ int anova(Arguments raw) {
     json::write_file(*out, doc);
     if (!args.flag("quiet")) fmt::print("wrote {}\n", *out);
   }
+  for (const char* option : {"hold", "plot-format"})
+    if (args.has(option) && !args.has("plots")) throw UsageError(fmt::format("anova: --{} applies to the figures: give --plots DIR", option));
   if (const auto dir = args.value("plots")) {
     PlotOptions options;
     options.directory = *dir;

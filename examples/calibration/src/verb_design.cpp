@@ -44,6 +44,8 @@ int design(Arguments raw) {
   if (factors < 0) throw UsageError("design: option --factors is required");
   const int centre = args.integer(args.has("centre") ? "centre" : "center", 0, 0, 1000);
   const std::uint64_t seed = args.seed("seed", 1);
+  if (args.has("seed") && kind != "lhs" && !args.flag("randomize"))
+    throw UsageError(fmt::format("design: --seed draws lhs designs and --randomize orders; a {} design without --randomize has no randomness", kind));
 
   auto only_for = [&](std::string_view option, std::initializer_list<std::string_view> kinds) {
     if (!args.has(option)) return;

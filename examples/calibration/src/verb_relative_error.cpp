@@ -10,6 +10,7 @@
 #include "cli.hpp"
 #include "tilth_calibrate/anova.hpp"
 #include "tilth_calibrate/csv.hpp"
+#include "tilth_calibrate/errors.hpp"
 #include "verbs.hpp"
 
 namespace tilth::calibration::verbs {
@@ -35,6 +36,7 @@ int relative_error(Arguments raw) {
 
   const CsvTable table = read_csv(data);
   const std::vector<double> values = table.numeric_column(response);
+  if (values.empty()) throw InputError(fmt::format("{}: no data rows (a header only): nothing to compare with the measured {}", data, measured));
   const auto run_col = table.find_column("run");
   std::size_t best = 0;
   std::vector<double> errors;
