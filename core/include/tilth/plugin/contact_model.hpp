@@ -19,8 +19,10 @@ struct MaterialProperties {
   double poisson_ratio;  // -
 };
 
-// What a model instance is created for: one unordered pair of materials. For particle-wall
-// contacts, material_j is the wall's material.
+// What a model instance is created for: one unordered pair of materials, in the order the scene
+// (set_interaction) names them. The one instance serves both orders, particle-particle and
+// particle-wall contacts alike, and a contact does not say which body has which material: a
+// model must be symmetric in material_i and material_j (the reference plugins are).
 struct PairSetup {
   MaterialProperties material_i;
   MaterialProperties material_j;
