@@ -155,7 +155,9 @@ file(READ "${repeat_dir}/case-001/diagnosis/diagnosis.json" older_diagnosis)
 if(older_diagnosis MATCHES "\"sd_from_repeats\": true" OR NOT older_diagnosis MATCHES "give an instrument's sd")
   message(FATAL_ERROR "an older twin folder's sd was taken as that of the repeats:\n${older_diagnosis}")
 endif()
-# A diagnosis older than its case's measurements (drawn again) is not scored.
+# A diagnosis older than its case's measurements (drawn again) is not scored (a second's wait:
+# the diagnosis above was written moments ago).
+execute_process(COMMAND ${CMAKE_COMMAND} -E sleep 1.1)
 file(TOUCH "${repeat_dir}/case-001/measurements.yaml")
 expect_refused("scoring a diagnosis older than its measurements" "older than the case's measurements"
                ${PROGRAM} twin score "${repeat_dir}")

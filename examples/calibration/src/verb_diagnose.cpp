@@ -383,7 +383,9 @@ bool holds_sd_of_repeats(const json::Value& twin) {
 std::string stale_because(const fs::path& folder, const fs::path& report, const json::Value* settings) {
   const fs::path file = folder / report / "diagnosis.json";
   if (!fs::exists(file)) return "not diagnosed";
-  if (fs::last_write_time(file) < fs::last_write_time(folder / "measurements.yaml")) return "older than the case's measurements";
+  // Not newer (file times have a few milliseconds' grain): a diagnosis of the measurements it
+  // read is written seconds after them.
+  if (fs::last_write_time(file) <= fs::last_write_time(folder / "measurements.yaml")) return "older than the case's measurements";
   try {
     const json::Value root = read_json(file);
     const json::Value* revision = root.find("method_revision");
