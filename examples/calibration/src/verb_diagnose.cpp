@@ -360,13 +360,7 @@ struct TwinSetup {
   bool sd_of_repeats = true;
 };
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(fmt::format("{}: cannot read", file.string()));
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-json::Value read_json(const fs::path& file) { return json::parse(read_text(file), file.string()); }
+json::Value read_json(const fs::path& file) { return json::parse(read_text_file(file), file.string()); }
 
 // Whether a twin.json's measurement files give the sd of their repeats (the eighteenth session
 // on) or, written before, the instrument's sd; without repeats the two are the same.
@@ -510,7 +504,8 @@ int twin_generate(std::span<const std::string> raw) {
     // The same draw again (after a kill) leaves an unchanged file alone: its diagnosis, newer
     // than it, stays current.
     const fs::path measurements_path = folder / "measurements.yaml";
-    if (!fs::exists(measurements_path) || read_text(measurements_path) != ex::format_observable_file(file)) ex::write_observable_file(file, measurements_path);
+    const std::string text = ex::format_observable_file(file);
+    if (!fs::exists(measurements_path) || read_text_file(measurements_path) != text) write_text_file(measurements_path, text);
   }
   fs::create_directories(out / "sealed");
   json::write_file(out / "sealed" / "answers.json", answers);
