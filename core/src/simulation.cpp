@@ -442,6 +442,10 @@ struct Simulation::Impl {
   std::vector<double> worst_by_thread;  // largest squared displacement since the rebuild
   std::atomic<std::size_t> gather_next{0};  // next particle block of the force gather
   double range_radius = 0.0;  // m, the largest sphere radius the ranges were computed for
+  // What the time step was sized for at set-up: the smallest radius (m) and the particle
+  // materials; a particle beyond them could need a shorter step.
+  double step_radius = 0.0;
+  std::vector<bool> step_materials;
 
   // Asks every model how far it reaches for spheres up to `largest_radius` (R* <= R of the
   // larger sphere, and R* = R against a wall).
@@ -529,11 +533,11 @@ GeometryId Simulation::geometry_id(const std::string& name) const {
 void Simulation::add_source(std::shared_ptr<abi::ParticleSource> source, MaterialId material) {
   if (!source) throw Error("add_source: null source");
   if (material >= materials_.size()) throw Error("add_source: material id out of range");
-  if (initialised_) require_interactions_for(material, "add_source");
+  if (initialised_) require_can_join(material, source->min_radius(), "add_source");
   impl_->sources.push_back({std::move(source), material});
 }
 
-void Simulation::require_interactions_for(MaterialId material, const char* what) const {
+void Simulation::require_can_join(MaterialId material, double smallest_radius, const char* what) const {
   // The pair table holds a model only where one was set; a contact of another pair would read
   // an empty entry.
   std::vector<bool> meets(materials_.size(), false);
@@ -545,6 +549,12 @@ void Simulation::require_interactions_for(MaterialId material, const char* what)
     if (meets[m] && !impl_->pair_table[material_pair(material, m, materials_.size())])
       throw Error(fmt::format("{}: no interaction is defined between materials '{}' and '{}'", what, materials_[material].name,
                               materials_[m].name));
+  if (!(smallest_radius >= impl_->step_radius) || !impl_->step_materials[material])
+    throw Error(fmt::format("{}: the time step ({} s) was fixed at the first step for particles of radius {} m and more{}; one of "
+                            "material '{}' and radius {} m could need a shorter step: add it (or a source declaring it) before the "
+                            "first step",
+                            what, time_step_, impl_->step_radius, impl_->step_materials[material] ? "" : " of other materials",
+                            materials_[material].name, smallest_radius));
 }
 
 std::string Simulation::source_name(std::size_t k) const {
@@ -576,7 +586,7 @@ bool Simulation::sources_finished() const {
 std::size_t Simulation::add_particle(const Vec3& position, double radius, MaterialId material, const Vec3& velocity) {
   if (material >= materials_.size()) throw Error("add_particle: material id out of range");
   if (!(radius > 0.0)) throw Error(fmt::format("add_particle: radius must be positive, got {}", radius));
-  if (initialised_) require_interactions_for(material, "add_particle");
+  if (initialised_) require_can_join(material, radius, "add_particle");
   impl_->rebuild_needed = true;
   impl_->forces_valid = false;
   return particles_.add(position, radius, materials_[material].density, material, velocity);
@@ -676,6 +686,8 @@ void Simulation::initialise() {
     spin->limit_ns = spin_limit_ns();
     spin->budget_ns.store(std::max<std::int64_t>(spin->limit_ns, 0), std::memory_order_relaxed);
   }
+  impl.step_radius = min_radius;
+  impl.step_materials = particle_material;
   initialised_ = true;
   for (auto& observer : impl.observers) observer->on_start(*this);
 }
@@ -834,8 +846,18 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       }
       if (any) p.remove_if(remove);
     }
-    // A sphere larger than any seen so far (added by code) may reach further.
-    const double largest = p.radius.empty() ? 0.0 : *std::max_element(p.radius.begin(), p.radius.end());
+    // A sphere larger than any seen so far (added by code) may reach further; a smaller one,
+    // or one of a material absent at set-up (radii and materials changed through particles()),
+    // could need a shorter time step than the one fixed then.
+    double largest = 0.0;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      largest = std::max(largest, p.radius[k]);
+      if (!(p.radius[k] >= impl.step_radius) || !impl.step_materials[p.material[k]])
+        throw Error(fmt::format("particle {} at t = {} s has radius {} m and material '{}'; the time step was fixed at the first step "
+                                "for radii of {} m and more and the materials present then: radii or materials were changed "
+                                "through particles() after it",
+                                k, time_, p.radius[k], materials_[p.material[k]].name, impl.step_radius));
+    }
     if (largest > impl.range_radius) impl.update_ranges(largest);
     if (settings_.sort_particles && p.size() > 1) {
       // Slots along the cell grid: a particle's partners then lie near it in memory.

@@ -62,6 +62,27 @@ TEST_SUITE("engine") {
     sim.step();
   }
 
+  TEST_CASE("a particle the time step was not sized for is refused after the first step") {
+    tilth::testing::SoilWorld world({"hertz_mindlin", {}}, 0.5, 0.5, 0.0);
+    auto& sim = *world.simulation;
+    world.add_plane(tilth::Vec3::Zero(), tilth::Vec3::UnitZ());
+    sim.add_particle(tilth::Vec3(0, 0, 1e-3), 1e-3, world.soil);
+    sim.step();
+    // The step was sized for 1 mm spheres of soil: a smaller one, or one of the wall's material
+    // (models set, but no particle of it at set-up), could need a shorter step.
+    CHECK_THROWS_WITH_AS(sim.add_particle(tilth::Vec3(0, 0, 3e-3), 0.5e-3, world.soil),
+                         doctest::Contains("add_particle: the time step"), tilth::Error);
+    CHECK_THROWS_WITH_AS(sim.add_particle(tilth::Vec3(0, 0, 3e-3), 1e-3, world.wall),
+                         doctest::Contains("radius 0.001 m and more of other materials"), tilth::Error);
+    CHECK(sim.particles().size() == 1);
+    sim.add_particle(tilth::Vec3(0, 0, 4e-3), 2e-3, world.soil);  // larger: the contact search widens its reach
+    sim.step();
+    // A radius shrunk through particles() is caught at the next rebuild (an added particle asks for one).
+    sim.particles().radius[0] = 0.4e-3;
+    sim.add_particle(tilth::Vec3(0, 0, 9e-3), 1e-3, world.soil);
+    CHECK_THROWS_WITH_AS(sim.step(), doctest::Contains("were changed through particles()"), tilth::Error);
+  }
+
   TEST_CASE("a NaN velocity is no rest: a max_speed stop throws instead of stopping") {
     auto world = pile(1e-6);
     auto& p = world.simulation->particles();

@@ -99,7 +99,9 @@ class Simulation {
   RunResult run(const StopConditions& stop);
 
   // Positions, velocities and flags may be changed between steps. Radii and materials are read
-  // by the contact search at neighbour-list rebuilds: add particles with add_particle.
+  // by the contact search at neighbour-list rebuilds: add particles with add_particle. A radius
+  // below the smallest the time step was sized for, or a material absent then, is refused at
+  // the next rebuild.
   [[nodiscard]] ParticleStore& particles() { return particles_; }
   [[nodiscard]] const ParticleStore& particles() const { return particles_; }
   [[nodiscard]] double time() const { return time_; }
@@ -119,9 +121,11 @@ class Simulation {
   // Throws unless source k's `made` particles (in the emit buffer) fit the buffer and have
   // finite positions and velocities and radii within the source's declared range.
   void check_emitted(std::size_t k, std::size_t made) const;
-  // After set-up, a particle or source of `material` joins a run: it needs a model for every
-  // material it can meet (`what` names the call in the error).
-  void require_interactions_for(MaterialId material, const char* what) const;
+  // After set-up, a particle or source of `material` with radii from `smallest_radius` joins a
+  // run: it needs a model for every material it can meet, and the time step, fixed at set-up
+  // for the materials and the smallest radius present then, must hold for it (`what` names the
+  // call in the error).
+  void require_can_join(MaterialId material, double smallest_radius, const char* what) const;
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
