@@ -403,6 +403,8 @@ Campaign load_campaign(const std::filesystem::path& path) {
                fmt::format("the measurement file {} gives only a lower bound for {} (bound: lower); a verification needs a value",
                            c.measurements.string(), check.observable));
       check.measured = m->estimate.value;
+      const bool is_target = check.experiment == c.target.experiment && check.observable == c.target.observable;
+      check.measured_sd = is_target ? c.target.sd : m->estimate.sd;
       check.unit = m->unit;
       check.replicates = r.integer_or(v[i], key, "replicates", 1, 1, 50);
       if (v[i]["paper"]) {

@@ -50,6 +50,9 @@ struct Verification {
   std::string experiment;
   std::string observable;
   double measured = 0.0;
+  // The measurement's sd (the target's where this is the target observable, so a stated one
+  // counts); NaN where the file gives none, and the verdict then says so.
+  double measured_sd = 0.0;
   std::string unit;
   int replicates = 1;
   // The seed paper's own simulated value at its optimum, for the side-by-side (NaN: none).

@@ -35,6 +35,19 @@ std::string error_percent(double simulated, double measured) {
   return measured == 0.0 ? "undefined (measured 0)" : num(relative_error_percent(simulated, measured), 4);
 }
 
+// Whether a simulated mean agrees with a measurement: their difference in units of the combined
+// sd (the measurement's and, with repeats, the simulated mean's standard error), |z| <= 2 as
+// agreement. Without repeats the simulation's own scatter is unknown, so the verdict says so.
+std::string agreement(double simulated_mean, double simulated_sd, std::size_t repeats, double measured, double measured_sd) {
+  if (!std::isfinite(measured_sd)) return "no measured sd";
+  const bool with_repeats = repeats > 1 && std::isfinite(simulated_sd);
+  const double combined = std::sqrt(measured_sd * measured_sd + (with_repeats ? simulated_sd * simulated_sd / static_cast<double>(repeats) : 0.0));
+  if (!(combined > 0.0)) return "undefined (sd 0)";
+  const double z = (simulated_mean - measured) / combined;
+  return fmt::format("{:+.2f} sd: {}{}", z, std::abs(z) <= 2.0 ? "agrees" : "disagrees",
+                     with_repeats ? "" : " (measured sd only: one run)");
+}
+
 // The seed paper's name for a table or figure, for its own campaign (paper_data) only.
 std::string paper_label(const Campaign& c, const std::string& label) { return c.paper_data ? " (" + label + ")" : ""; }
 
@@ -482,8 +495,9 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
     if (paper) header.push_back("Paper");
     report.table(header, rows);
     write_csv(out / "tables" / "calibrated.csv", header, rows);
-    report.paragraph(fmt::format("Model prediction at the choice: {} {} (target {}).", num(optimum.choice.predicted, 5), target.unit,
-                                 num(target.value, 5)));
+    report.paragraph(fmt::format("Model prediction at the choice: {} {} (target {}, sd {}; {} from the target).",
+                                 num(optimum.choice.predicted, 5), target.unit, num(target.value, 5), num(target.sd),
+                                 fmt::format("{:+.2f} sd", (optimum.choice.predicted - target.value) / target.sd)));
   }
   if (finish("optimum")) return out / "report.md";
 
@@ -508,8 +522,9 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
       double ss = 0;
       for (double x : values) ss += (x - mean) * (x - mean);
       const double sd = values.size() > 1 ? std::sqrt(ss / static_cast<double>(values.size() - 1)) : std::nan("");
-      std::vector<std::string> row = {check.experiment, check.observable, num(check.measured, 5), num(mean, 5), num(sd, 3),
-                                      std::to_string(values.size()), error_percent(mean, check.measured), check.unit};
+      std::vector<std::string> row = {check.experiment, check.observable, num(check.measured, 5), num(check.measured_sd, 3),
+                                      num(mean, 5), num(sd, 3), std::to_string(values.size()), error_percent(mean, check.measured),
+                                      agreement(mean, sd, values.size(), check.measured, check.measured_sd), check.unit};
       if (check.has_paper_value) {
         any_paper = true;
         row.push_back(num(check.paper_value, 5));
@@ -517,7 +532,8 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
       }
       rows.push_back(row);
     }
-    std::vector<std::string> header = {"Experiment", "Observable", "Measured", "Simulated (mean)", "sd", "n", "Error (%)", "Unit"};
+    std::vector<std::string> header = {"Experiment", "Observable", "Measured", "Measured sd", "Simulated (mean)", "sd", "n",
+                                       "Error (%)", "Agreement", "Unit"};
     if (any_paper) header.insert(header.end(), {"Paper simulated", "Paper error (%)"});
     for (auto& r : rows) r.resize(header.size());
     report.table(header, rows);
