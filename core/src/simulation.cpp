@@ -852,11 +852,26 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     double largest = 0.0;
     for (std::size_t k = 0; k < p.size(); ++k) {
       largest = std::max(largest, p.radius[k]);
+      if (p.material[k] >= materials_.size())
+        throw Error(fmt::format("particle {} at t = {} s has material id {}, out of range: changed through particles()", k, time_,
+                                p.material[k]));
       if (!(p.radius[k] >= impl.step_radius) || !impl.step_materials[p.material[k]])
         throw Error(fmt::format("particle {} at t = {} s has radius {} m and material '{}'; the time step was fixed at the first step "
                                 "for radii of {} m and more and the materials present then: radii or materials were changed "
                                 "through particles() after it",
                                 k, time_, p.radius[k], materials_[p.material[k]].name, impl.step_radius));
+    }
+    // A body's material or shape changed through geometry(): its contacts would read a missing
+    // model entry.
+    for (const GeometryBody& body : geometry_) {
+      if (!body.shape || body.material >= materials_.size())
+        throw Error(fmt::format("geometry '{}' at t = {} s has no shape or a material id out of range: changed through geometry()",
+                                body.name, time_));
+      for (std::size_t m = 0; m < materials_.size(); ++m)
+        if (impl.step_materials[m] && !impl.pair_table[material_pair(m, body.material, materials_.size())])
+          throw Error(fmt::format("geometry '{}' at t = {} s: no interaction is defined between materials '{}' and '{}' (its material "
+                                  "was changed through geometry())",
+                                  body.name, time_, materials_[m].name, materials_[body.material].name));
     }
     if (largest > impl.range_radius) impl.update_ranges(largest);
     if (settings_.sort_particles && p.size() > 1) {

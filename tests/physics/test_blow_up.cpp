@@ -83,6 +83,23 @@ TEST_SUITE("engine") {
     CHECK_THROWS_WITH_AS(sim.step(), doctest::Contains("were changed through particles()"), tilth::Error);
   }
 
+  TEST_CASE("a body given a material without models through geometry() is refused at the next rebuild") {
+    tilth::testing::SoilWorld world({"hertz_mindlin", {}}, 0.5, 0.5, 0.0);
+    auto& sim = *world.simulation;
+    tilth::Material tracer_material = tilth::testing::seed_soil();
+    tracer_material.name = "tracer";
+    const tilth::MaterialId tracer = sim.add_material(tracer_material);  // no model with soil
+    world.add_plane(tilth::Vec3::Zero(), tilth::Vec3::UnitZ());
+    sim.add_particle(tilth::Vec3(0, 0, 1e-3), 1e-3, world.soil);
+    sim.step();
+    sim.geometry()[0].material = tracer;
+    // An added particle is refused at once; a particle moved past the skin asks for a rebuild.
+    CHECK_THROWS_WITH_AS(sim.add_particle(tilth::Vec3(0, 0, 4e-3), 1e-3, world.soil), doctest::Contains("'soil' and 'tracer'"),
+                         tilth::Error);
+    sim.particles().position[0].z() += 1e-2;
+    CHECK_THROWS_WITH_AS(sim.step(), doctest::Contains("geometry 'plane0' at t = "), tilth::Error);
+  }
+
   TEST_CASE("a NaN velocity is no rest: a max_speed stop throws instead of stopping") {
     auto world = pile(1e-6);
     auto& p = world.simulation->particles();

@@ -79,6 +79,9 @@ class Simulation {
   void set_interaction(MaterialId a, MaterialId b, const std::string& model, const Parameters& parameters);
 
   GeometryId add_geometry(GeometryBody body);
+  // Poses and motions may be changed between steps (a tool driven by the caller). A material
+  // without a model for every particle material, or a missing shape, is refused at the next
+  // neighbour-list rebuild.
   [[nodiscard]] std::vector<GeometryBody>& geometry() { return geometry_; }
   [[nodiscard]] const std::vector<GeometryBody>& geometry() const { return geometry_; }
   [[nodiscard]] GeometryId geometry_id(const std::string& name) const;
