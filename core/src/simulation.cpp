@@ -509,12 +509,10 @@ GeometryId Simulation::add_geometry(GeometryBody body) {
     throw Error(fmt::format("geometry '{}': a moving body needs a positive mass (and positive inertia to rotate)", body.name));
   if (body.material >= materials_.size()) throw Error(fmt::format("geometry '{}': material id out of range", body.name));
   if (initialised_) {
-    // Added during a run: every particle material must already have a model for this wall.
-    std::vector<bool> present(materials_.size(), false);
-    for (MaterialId m : particles_.material) present[m] = true;
-    for (const auto& s : impl_->sources) present[s.material] = true;
+    // Added during a run: every particle material of the run (those set up for, which
+    // add_particle still takes) must have a model for this wall.
     for (std::size_t m = 0; m < materials_.size(); ++m)
-      if (present[m] && !impl_->pair_table[material_pair(m, body.material, materials_.size())])
+      if (impl_->step_materials[m] && !impl_->pair_table[material_pair(m, body.material, materials_.size())])
         throw Error(fmt::format("geometry '{}': no interaction is defined between materials '{}' and '{}'", body.name,
                                 materials_[m].name, materials_[body.material].name));
   }
@@ -530,10 +528,26 @@ GeometryId Simulation::geometry_id(const std::string& name) const {
   throw Error(fmt::format("unknown geometry '{}'", name));
 }
 
+namespace {
+
+// The time step and the contact search are sized by a source's declared radii: a radius of 0
+// would step forever.
+void require_valid_radii(const abi::ParticleSource& source, const std::string& name) {
+  const double smallest = source.min_radius(), largest = source.max_radius();
+  if (!(smallest > 0.0 && smallest <= largest && largest < std::numeric_limits<double>::infinity()))
+    throw Error(fmt::format("{} declares radii from {} to {} m; they must satisfy 0 < min_radius <= max_radius < infinity", name,
+                            smallest, largest));
+}
+
+}  // namespace
+
 void Simulation::add_source(std::shared_ptr<abi::ParticleSource> source, MaterialId material) {
   if (!source) throw Error("add_source: null source");
   if (material >= materials_.size()) throw Error("add_source: material id out of range");
-  if (initialised_) require_can_join(material, source->min_radius(), "add_source");
+  if (initialised_) {
+    require_valid_radii(*source, fmt::format("add_source: the particle source (material '{}')", materials_[material].name));
+    require_can_join(material, source->min_radius(), "add_source");
+  }
   impl_->sources.push_back({std::move(source), material});
 }
 
@@ -550,11 +564,44 @@ void Simulation::require_can_join(MaterialId material, double smallest_radius, c
       throw Error(fmt::format("{}: no interaction is defined between materials '{}' and '{}'", what, materials_[material].name,
                               materials_[m].name));
   if (!(smallest_radius >= impl_->step_radius) || !impl_->step_materials[material])
-    throw Error(fmt::format("{}: the time step ({} s) was fixed at the first step for particles of radius {} m and more{}; one of "
-                            "material '{}' and radius {} m could need a shorter step: add it (or a source declaring it) before the "
-                            "first step",
-                            what, time_step_, impl_->step_radius, impl_->step_materials[material] ? "" : " of other materials",
-                            materials_[material].name, smallest_radius));
+    throw Error(fmt::format("{}: {}; one of material '{}' and radius {} m could need a shorter step: add it (or a source declaring it) "
+                            "before set-up",
+                            what, set_up_for(), materials_[material].name, smallest_radius));
+}
+
+std::string Simulation::set_up_for() const {
+  std::string materials;
+  for (std::size_t m = 0; m < materials_.size(); ++m)
+    if (impl_->step_materials[m]) materials += fmt::format("{}'{}'", materials.empty() ? "" : ", ", materials_[m].name);
+  return fmt::format("the time step ({} s) was fixed at set-up (initialise() or the first step) for particles of radius {} m and more, "
+                     "of materials {}",
+                     time_step_, impl_->step_radius, materials);
+}
+
+void Simulation::require_set_up_for_particles() const {
+  const ParticleStore& p = particles_;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const MaterialId material = p.material[k];
+    if (material >= materials_.size())
+      throw Error(fmt::format("particle {} at t = {} s has material id {}, out of range: changed through particles()", p.id[k], time_,
+                              material));
+    if (!(p.radius[k] >= impl_->step_radius && std::isfinite(p.radius[k])) || !impl_->step_materials[material])
+      throw Error(fmt::format("particle {} at t = {} s has radius {} m and material '{}', changed through particles(); {}", p.id[k], time_,
+                              p.radius[k], materials_[material].name, set_up_for()));
+  }
+}
+
+void Simulation::require_set_up_for_bodies() const {
+  for (const GeometryBody& body : geometry_) {
+    if (!body.shape || body.material >= materials_.size())
+      throw Error(fmt::format("geometry '{}' at t = {} s has no shape or a material id out of range: changed through geometry()", body.name,
+                              time_));
+    for (std::size_t m = 0; m < materials_.size(); ++m)
+      if (impl_->step_materials[m] && !impl_->pair_table[material_pair(m, body.material, materials_.size())])
+        throw Error(fmt::format("geometry '{}' at t = {} s: no interaction is defined between materials '{}' and '{}' (its material was "
+                                "changed through geometry())",
+                                body.name, time_, materials_[m].name, materials_[body.material].name));
+  }
 }
 
 std::string Simulation::source_name(std::size_t k) const {
@@ -585,7 +632,7 @@ bool Simulation::sources_finished() const {
 
 std::size_t Simulation::add_particle(const Vec3& position, double radius, MaterialId material, const Vec3& velocity) {
   if (material >= materials_.size()) throw Error("add_particle: material id out of range");
-  if (!(radius > 0.0)) throw Error(fmt::format("add_particle: radius must be positive, got {}", radius));
+  if (!(radius > 0.0 && std::isfinite(radius))) throw Error(fmt::format("add_particle: radius must be positive and finite, got {}", radius));
   if (initialised_) require_can_join(material, radius, "add_particle");
   impl_->rebuild_needed = true;
   impl_->forces_valid = false;
@@ -617,11 +664,8 @@ void Simulation::initialise() {
   }
   for (std::size_t k = 0; k < impl.sources.size(); ++k) {
     const Source& s = impl.sources[k];
-    // The time step and the contact search are sized by these: a radius of 0 would step forever.
+    require_valid_radii(*s.source, source_name(k));
     const double smallest = s.source->min_radius(), largest = s.source->max_radius();
-    if (!(smallest > 0.0 && smallest <= largest && largest < std::numeric_limits<double>::infinity()))
-      throw Error(fmt::format("{} declares radii from {} to {} m; they must satisfy 0 < min_radius <= max_radius < infinity",
-                              source_name(k), smallest, largest));
     min_radius = std::min(min_radius, smallest);
     max_radius = std::max(max_radius, largest);
     particle_material[s.material] = true;
@@ -737,6 +781,9 @@ void Simulation::step(std::uint64_t count) {
 // The stepping thread (the caller, thread 0) runs the sources, rebuilds and observers.
 void Simulation::advance(std::uint64_t steps, double* particle_steps) {
   if (steps == 0) return;
+  // What the caller changed through particles() and geometry() since the last step.
+  require_set_up_for_particles();
+  require_set_up_for_bodies();
   auto& impl = *impl_;
   auto& p = particles_;
   const double dt = time_step_;
@@ -825,6 +872,8 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
   // blocks taken in turn) fills the new list's rows; finish_rebuild (the stepping thread) joins
   // them and carries the contacts over.
   auto begin_rebuild = [&] {
+    // Before anything changes: radii or materials changed through particles() by an observer.
+    require_set_up_for_particles();
     // The old list, to carry its contacts' history into the new one by the particles' ids.
     // Only the rows move: the grid keeps its arrays for the new binning.
     std::swap(impl.old_row_start, impl.neighbours.row_start);
@@ -846,33 +895,8 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       }
       if (any) p.remove_if(remove);
     }
-    // A sphere larger than any seen so far (added by code) may reach further; a smaller one,
-    // or one of a material absent at set-up (radii and materials changed through particles()),
-    // could need a shorter time step than the one fixed then.
-    double largest = 0.0;
-    for (std::size_t k = 0; k < p.size(); ++k) {
-      largest = std::max(largest, p.radius[k]);
-      if (p.material[k] >= materials_.size())
-        throw Error(fmt::format("particle {} at t = {} s has material id {}, out of range: changed through particles()", k, time_,
-                                p.material[k]));
-      if (!(p.radius[k] >= impl.step_radius) || !impl.step_materials[p.material[k]])
-        throw Error(fmt::format("particle {} at t = {} s has radius {} m and material '{}'; the time step was fixed at the first step "
-                                "for radii of {} m and more and the materials present then: radii or materials were changed "
-                                "through particles() after it",
-                                k, time_, p.radius[k], materials_[p.material[k]].name, impl.step_radius));
-    }
-    // A body's material or shape changed through geometry(): its contacts would read a missing
-    // model entry.
-    for (const GeometryBody& body : geometry_) {
-      if (!body.shape || body.material >= materials_.size())
-        throw Error(fmt::format("geometry '{}' at t = {} s has no shape or a material id out of range: changed through geometry()",
-                                body.name, time_));
-      for (std::size_t m = 0; m < materials_.size(); ++m)
-        if (impl.step_materials[m] && !impl.pair_table[material_pair(m, body.material, materials_.size())])
-          throw Error(fmt::format("geometry '{}' at t = {} s: no interaction is defined between materials '{}' and '{}' (its material "
-                                  "was changed through geometry())",
-                                  body.name, time_, materials_[m].name, materials_[body.material].name));
-    }
+    // A sphere larger than any seen so far (added by code) may reach further.
+    const double largest = p.radius.empty() ? 0.0 : *std::max_element(p.radius.begin(), p.radius.end());
     if (largest > impl.range_radius) impl.update_ranges(largest);
     if (settings_.sort_particles && p.size() > 1) {
       // Slots along the cell grid: a particle's partners then lie near it in memory.
@@ -1479,6 +1503,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
         sync(impl.phase_spin);  // K
         if (t == 0) guarded(failed_o, [&] {
             for (auto& observer : impl.observers) observer->on_step(*this);
+            require_set_up_for_bodies();  // an observer driving a tool may have changed a body
             gravity = settings_.gravity;
           });
         sync(impl.observer_spin);  // O

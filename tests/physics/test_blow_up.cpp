@@ -5,10 +5,13 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 
 #include "support/engine_fixtures.hpp"
 #include "tilth/error.hpp"
+#include "tilth/insertion.hpp"
+#include "tilth/simulation.hpp"
 
 namespace {
 // Spheres of 1 mm in a loose pile on a plane, under gravity.
@@ -73,17 +76,30 @@ TEST_SUITE("engine") {
     CHECK_THROWS_WITH_AS(sim.add_particle(tilth::Vec3(0, 0, 3e-3), 0.5e-3, world.soil),
                          doctest::Contains("add_particle: the time step"), tilth::Error);
     CHECK_THROWS_WITH_AS(sim.add_particle(tilth::Vec3(0, 0, 3e-3), 1e-3, world.wall),
-                         doctest::Contains("radius 0.001 m and more of other materials"), tilth::Error);
+                         doctest::Contains("of materials 'soil'; one of material 'wall'"), tilth::Error);
+    CHECK_THROWS_WITH_AS(sim.add_particle(tilth::Vec3(0, 0, 3e-3), std::numeric_limits<double>::infinity(), world.soil),
+                         doctest::Contains("positive and finite"), tilth::Error);
+    // So is a source declaring smaller radii.
+    tilth::InsertionSettings pour;
+    pour.region.lower = tilth::Vec3(-5e-3, -5e-3, 5e-3);
+    pour.region.upper = tilth::Vec3(5e-3, 5e-3, 9e-3);
+    pour.sizes = tilth::SizeDistribution::fixed(0.5e-3);
+    pour.count = 3;
+    CHECK_THROWS_WITH_AS(sim.add_source(tilth::make_insertion(pour, 3), world.soil), doctest::Contains("add_source: the time step"),
+                         tilth::Error);
     CHECK(sim.particles().size() == 1);
     sim.add_particle(tilth::Vec3(0, 0, 4e-3), 2e-3, world.soil);  // larger: the contact search widens its reach
-    sim.step();
-    // A radius shrunk through particles() is caught at the next rebuild (an added particle asks for one).
+    pour.sizes = tilth::SizeDistribution::fixed(1e-3);
+    sim.add_source(tilth::make_insertion(pour, 3), world.soil);  // the sizes set up for join as before
+    sim.step(10);
+    CHECK(sim.particles().size() == 5);
+    // A radius shrunk through particles() is caught at the next step, before it is stepped.
     sim.particles().radius[0] = 0.4e-3;
-    sim.add_particle(tilth::Vec3(0, 0, 9e-3), 1e-3, world.soil);
-    CHECK_THROWS_WITH_AS(sim.step(), doctest::Contains("were changed through particles()"), tilth::Error);
+    CHECK_THROWS_WITH_AS(sim.step(), doctest::Contains("changed through particles(); the time step"), tilth::Error);
+    CHECK(sim.step_count() == 11);
   }
 
-  TEST_CASE("a body given a material without models through geometry() is refused at the next rebuild") {
+  TEST_CASE("a body given a material without models through geometry() is refused before it is stepped") {
     tilth::testing::SoilWorld world({"hertz_mindlin", {}}, 0.5, 0.5, 0.0);
     auto& sim = *world.simulation;
     tilth::Material tracer_material = tilth::testing::seed_soil();
@@ -93,11 +109,31 @@ TEST_SUITE("engine") {
     sim.add_particle(tilth::Vec3(0, 0, 1e-3), 1e-3, world.soil);
     sim.step();
     sim.geometry()[0].material = tracer;
-    // An added particle is refused at once; a particle moved past the skin asks for a rebuild.
+    CHECK_THROWS_WITH_AS(sim.step(), doctest::Contains("geometry 'plane0' at t = "), tilth::Error);
     CHECK_THROWS_WITH_AS(sim.add_particle(tilth::Vec3(0, 0, 4e-3), 1e-3, world.soil), doctest::Contains("'soil' and 'tracer'"),
                          tilth::Error);
-    sim.particles().position[0].z() += 1e-2;
-    CHECK_THROWS_WITH_AS(sim.step(), doctest::Contains("geometry 'plane0' at t = "), tilth::Error);
+  }
+
+  TEST_CASE("a body an observer gives a material without models is refused after that observer") {
+    tilth::testing::SoilWorld world({"hertz_mindlin", {}}, 0.5, 0.5, 0.0);
+    auto& sim = *world.simulation;
+    tilth::Material tracer_material = tilth::testing::seed_soil();
+    tracer_material.name = "tracer";
+    const tilth::MaterialId tracer = sim.add_material(tracer_material);
+    world.add_plane(tilth::Vec3::Zero(), tilth::Vec3::UnitZ());
+    sim.add_particle(tilth::Vec3(0, 0, 1e-3), 1e-3, world.soil);
+    // A tool driver that, at step 3, puts the plane in a material no model covers.
+    struct Driver : tilth::Observer {
+      tilth::Simulation* driven;
+      tilth::MaterialId material;
+      Driver(tilth::Simulation* s, tilth::MaterialId m) : driven(s), material(m) {}
+      void on_step(const tilth::Simulation& simulation) override {
+        if (simulation.step_count() == 3) driven->geometry()[0].material = material;
+      }
+    };
+    sim.add_observer(std::make_shared<Driver>(&sim, tracer));
+    CHECK_THROWS_WITH_AS(sim.step(10), doctest::Contains("geometry 'plane0' at t = "), tilth::Error);
+    CHECK(sim.step_count() == 3);
   }
 
   TEST_CASE("a NaN velocity is no rest: a max_speed stop throws instead of stopping") {

@@ -79,9 +79,9 @@ class Simulation {
   void set_interaction(MaterialId a, MaterialId b, const std::string& model, const Parameters& parameters);
 
   GeometryId add_geometry(GeometryBody body);
-  // Poses and motions may be changed between steps (a tool driven by the caller). A material
-  // without a model for every particle material, or a missing shape, is refused at the next
-  // neighbour-list rebuild.
+  // Poses and motions may be changed between steps (a tool driven by the caller or an observer).
+  // A material without a model for every particle material, or a missing shape, is refused at
+  // the next step() or run() call, or after the observers that changed it.
   [[nodiscard]] std::vector<GeometryBody>& geometry() { return geometry_; }
   [[nodiscard]] const std::vector<GeometryBody>& geometry() const { return geometry_; }
   [[nodiscard]] GeometryId geometry_id(const std::string& name) const;
@@ -101,10 +101,11 @@ class Simulation {
   void step(std::uint64_t count);
   RunResult run(const StopConditions& stop);
 
-  // Positions, velocities and flags may be changed between steps. Radii and materials are read
-  // by the contact search at neighbour-list rebuilds: add particles with add_particle. A radius
-  // below the smallest the time step was sized for, or a material absent then, is refused at
-  // the next rebuild.
+  // Positions, velocities and flags may be changed between steps; add particles with
+  // add_particle. Radii and materials are read by every step's forces and by the contact search:
+  // a radius below the smallest the time step was sized for, or a material absent at set-up, is
+  // refused at the next step() or run() call (or, changed by an observer, at the next rebuild).
+  // After step() or run() throws, the simulation is half-way through a step: do not step it on.
   [[nodiscard]] ParticleStore& particles() { return particles_; }
   [[nodiscard]] const ParticleStore& particles() const { return particles_; }
   [[nodiscard]] double time() const { return time_; }
@@ -129,6 +130,14 @@ class Simulation {
   // for the materials and the smallest radius present then, must hold for it (`what` names the
   // call in the error).
   void require_can_join(MaterialId material, double smallest_radius, const char* what) const;
+  // "the time step (...) was fixed at set-up for particles of radius R m and more, of materials ...".
+  [[nodiscard]] std::string set_up_for() const;
+  // Throw when particles() or geometry() were changed into what the run was not set up for: a
+  // radius below the one the time step was sized for, a material without its time step or its
+  // models, a body without a shape. Checked at the start of each step() or run() call, the
+  // particles again at neighbour-list rebuilds and the bodies after the observers.
+  void require_set_up_for_particles() const;
+  void require_set_up_for_bodies() const;
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
