@@ -303,4 +303,18 @@ TEST_SUITE("anova") {
     CHECK(relative_error_percent(28.14, 36.03) == doctest::Approx((28.14 - 36.03) / 36.03 * 100.0));
     CHECK_THROWS_AS(relative_error_percent(1.0, 0.0), InputError);
   }
+
+  TEST_CASE("agreement: the difference of two means in standard errors") {
+    // Two runs of sd 2 against 5 tests of sd 1: se = sqrt(1/5 + 4/2).
+    const Agreement both = agreement(33.0, 2.0, 2, 36.0, 1.0, 5);
+    CHECK_FALSE(both.simulated_sd_assumed);
+    CHECK(both.standard_error == doctest::Approx(std::sqrt(0.2 + 2.0)));
+    CHECK(both.z == doctest::Approx(-3.0 / std::sqrt(2.2)));
+    // One run: its scatter is taken as one test's, se = sqrt(1/5 + 1).
+    const Agreement one = agreement(33.0, std::nan(""), 1, 36.0, 1.0, 5);
+    CHECK(one.simulated_sd_assumed);
+    CHECK(one.z == doctest::Approx(-3.0 / std::sqrt(1.2)));
+    CHECK(std::isnan(agreement(33.0, 2.0, 2, 36.0, std::nan(""), 5).z));  // no measured sd
+    CHECK(std::isnan(agreement(33.0, 0.0, 3, 36.0, 0.0, 5).z));          // no scatter at all
+  }
 }

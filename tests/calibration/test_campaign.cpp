@@ -187,16 +187,17 @@ TEST_SUITE("campaign") {
     std::smatch m;
     REQUIRE(std::regex_search(md, m, pure_error));
     CHECK(std::stod(m[1].str()) > 0.0);
-    // The verification says how far the simulation lies from each measurement in its sd: the
-    // target's stated sd (1 deg) for the angle; the rod depth's file gives no sd.
+    // The verification says how far the simulation lies from each measurement in standard
+    // errors: the target's stated sd (1 deg) over the file's 5 tests and, with one run, its
+    // scatter taken as one test's; the rod depth's file gives no sd.
     const auto verification = tilth::calibration::read_csv(dir / "tables" / "verification.csv");
     REQUIRE(verification.rows.size() == 2);
     const auto& angle = verification.rows[0];
     CHECK(angle[verification.column("Measured sd")] == "1");
-    const std::regex verdict(R"(([+-][0-9.]+) sd: (agrees|disagrees) \(measured sd only: one run\))");
+    const std::regex verdict(R"(([+-][0-9.]+) se: (agrees|disagrees) \(one run: its scatter taken as the measured sd\))");
     const std::string said = angle[verification.column("Agreement")];
     REQUIRE_MESSAGE(std::regex_match(said, m, verdict), said);
-    const double z = (verification.number(0, verification.column("Simulated (mean)")) - 36.03) / 1.0;
+    const double z = (verification.number(0, verification.column("Simulated (mean)")) - 36.03) / std::sqrt(1.0 / 5 + 1.0);
     CHECK(std::stod(m[1].str()) == doctest::Approx(z).epsilon(0.01));
     CHECK(m[2].str() == (std::abs(z) <= 2.0 ? "agrees" : "disagrees"));
     CHECK(verification.rows[1][verification.column("Agreement")] == "no measured sd");

@@ -405,6 +405,7 @@ Campaign load_campaign(const std::filesystem::path& path) {
       check.measured = m->estimate.value;
       const bool is_target = check.experiment == c.target.experiment && check.observable == c.target.observable;
       check.measured_sd = is_target ? c.target.sd : m->estimate.sd;
+      check.measured_n = std::max(m->estimate.n, 1);
       check.unit = m->unit;
       check.replicates = r.integer_or(v[i], key, "replicates", 1, 1, 50);
       if (v[i]["paper"]) {

@@ -53,6 +53,7 @@ struct Verification {
   // The measurement's sd (the target's where this is the target observable, so a stated one
   // counts); NaN where the file gives none, and the verdict then says so.
   double measured_sd = 0.0;
+  int measured_n = 1;  // tests the measured mean combines
   std::string unit;
   int replicates = 1;
   // The seed paper's own simulated value at its optimum, for the side-by-side (NaN: none).

@@ -35,17 +35,14 @@ std::string error_percent(double simulated, double measured) {
   return measured == 0.0 ? "undefined (measured 0)" : num(relative_error_percent(simulated, measured), 4);
 }
 
-// Whether a simulated mean agrees with a measurement: their difference in units of the combined
-// sd (the measurement's and, with repeats, the simulated mean's standard error), |z| <= 2 as
-// agreement. Without repeats the simulation's own scatter is unknown, so the verdict says so.
-std::string agreement(double simulated_mean, double simulated_sd, std::size_t repeats, double measured, double measured_sd) {
-  if (!std::isfinite(measured_sd)) return "no measured sd";
-  const bool with_repeats = repeats > 1 && std::isfinite(simulated_sd);
-  const double combined = std::sqrt(measured_sd * measured_sd + (with_repeats ? simulated_sd * simulated_sd / static_cast<double>(repeats) : 0.0));
-  if (!(combined > 0.0)) return "undefined (sd 0)";
-  const double z = (simulated_mean - measured) / combined;
-  return fmt::format("{:+.2f} sd: {}{}", z, std::abs(z) <= 2.0 ? "agrees" : "disagrees",
-                     with_repeats ? "" : " (measured sd only: one run)");
+// The verification's verdict on a simulated mean against the measurement: the difference in
+// standard errors (agreement()), |z| <= 2 as agreement.
+std::string agreement_verdict(double simulated_mean, double simulated_sd, std::size_t runs, const Verification& check) {
+  if (!std::isfinite(check.measured_sd)) return "no measured sd";
+  const Agreement a = agreement(simulated_mean, simulated_sd, static_cast<int>(runs), check.measured, check.measured_sd, check.measured_n);
+  if (!std::isfinite(a.z)) return "undefined (no scatter)";
+  return fmt::format("{:+.2f} se: {}{}", a.z, std::abs(a.z) <= 2.0 ? "agrees" : "disagrees",
+                     a.simulated_sd_assumed ? " (one run: its scatter taken as the measured sd)" : "");
 }
 
 // The seed paper's name for a table or figure, for its own campaign (paper_data) only.
@@ -524,7 +521,7 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
       const double sd = values.size() > 1 ? std::sqrt(ss / static_cast<double>(values.size() - 1)) : std::nan("");
       std::vector<std::string> row = {check.experiment, check.observable, num(check.measured, 5), num(check.measured_sd, 3),
                                       num(mean, 5), num(sd, 3), std::to_string(values.size()), error_percent(mean, check.measured),
-                                      agreement(mean, sd, values.size(), check.measured, check.measured_sd), check.unit};
+                                      agreement_verdict(mean, sd, values.size(), check), check.unit};
       if (check.has_paper_value) {
         any_paper = true;
         row.push_back(num(check.paper_value, 5));

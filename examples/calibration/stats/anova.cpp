@@ -177,6 +177,17 @@ double relative_error_percent(double simulated, double measured) {
   return (simulated - measured) / measured * 100.0;
 }
 
+Agreement agreement(double simulated_mean, double simulated_sd, int simulated_runs, double measured_mean, double measured_sd,
+                    int measured_tests) {
+  Agreement a;
+  a.simulated_sd_assumed = simulated_runs < 2 || !std::isfinite(simulated_sd);
+  const double run_sd = a.simulated_sd_assumed ? measured_sd : simulated_sd;
+  const double runs = a.simulated_sd_assumed ? 1.0 : static_cast<double>(simulated_runs);
+  a.standard_error = std::sqrt(measured_sd * measured_sd / static_cast<double>(std::max(measured_tests, 1)) + run_sd * run_sd / runs);
+  a.z = std::isfinite(a.standard_error) && a.standard_error > 0.0 ? (simulated_mean - measured_mean) / a.standard_error : std::nan("");
+  return a;
+}
+
 Eigen::MatrixXd model_matrix(const std::vector<Term>& terms, const Eigen::MatrixXd& points) {
   Eigen::MatrixXd x(points.rows(), static_cast<Eigen::Index>(terms.size()));
   std::vector<double> row(static_cast<std::size_t>(points.cols()));

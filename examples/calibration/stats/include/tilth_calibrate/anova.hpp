@@ -145,4 +145,16 @@ EffectScreening standardised_effects(const ModelFit& fit, double alpha = 0.05);
 // (simulated - measured) / measured * 100, signed (Eq. 1 of the seed paper).
 double relative_error_percent(double simulated, double measured);
 
+// A simulated mean against a measured one, in units of the standard error of their
+// difference: sqrt(sd_m^2 / n_m + s^2 / n_s), each sd that of one test (one run). With one run
+// (or no simulated sd) its scatter is unknown and taken as one physical test's, sd_m.
+// NaN when measured_sd is not finite or the standard error is 0.
+struct Agreement {
+  double z = 0.0;                        // (simulated_mean - measured_mean) / standard error
+  double standard_error = 0.0;
+  bool simulated_sd_assumed = false;     // one run: its scatter taken as sd_m
+};
+Agreement agreement(double simulated_mean, double simulated_sd, int simulated_runs, double measured_mean, double measured_sd,
+                    int measured_tests);
+
 }  // namespace tilth::calibration
