@@ -302,6 +302,54 @@ TEST_SUITE("anova") {
     CHECK_THROWS_AS(ranges_from_data({"A"}, constant), InputError);
     CHECK(relative_error_percent(28.14, 36.03) == doctest::Approx((28.14 - 36.03) / 36.03 * 100.0));
     CHECK_THROWS_AS(relative_error_percent(1.0, 0.0), InputError);
+    CHECK(relative_error_percent(10.0, -2.0) == doctest::Approx(600.0));  // above a negative measurement: positive
+  }
+
+  TEST_CASE("rounding noise is not information") {
+    // Actual levels whose centre codes to -5.6e-16: ABC is zero in every Box-Behnken run.
+    const Design bbd = box_behnken(3, 3);
+    const std::vector<FactorRange> ranges{{"A", 0.1, 0.2}, {"B", 0.2, 0.35}, {"C", 0.3, 0.5}};
+    const Eigen::MatrixXd actual = coded_to_actual(bbd.coded, ranges);
+    SeededRandom rng(5);
+    Eigen::VectorXd y(bbd.runs());
+    for (Eigen::Index r = 0; r < y.size(); ++r) y(r) = 10 + 2 * bbd.coded(r, 0) - bbd.coded(r, 1) + 0.1 * normal_deviate(rng);
+    CHECK_THROWS_AS(fit_model(ranges, model_terms("terms:A,B,C,ABC", factor_names(ranges)), actual, y), AliasError);
+    // Lack of fit far below the total: its sum of squares is still residual - pure error, not 0.
+    const Design four = box_behnken(4, 3);
+    const std::vector<FactorRange> unit{{"A", -1, 1}, {"B", -1, 1}, {"C", -1, 1}, {"D", -1, 1}};
+    Eigen::VectorXd smooth(four.runs());
+    for (Eigen::Index r = 0; r < smooth.size(); ++r) {
+      const double a = four.coded(r, 0), b = four.coded(r, 1);
+      smooth(r) = 50 + 10 * a + 5 * b * b + 1e-6 * normal_deviate(rng);  // residual ~1e-12 of the total
+    }
+    const ModelFit fine = fit_model(unit, model_terms("quadratic", factor_names(unit)), four.coded, smooth);
+    REQUIRE(fine.lack_of_fit);
+    CHECK(fine.lack_of_fit->ss > 0.0);
+    CHECK(fine.lack_of_fit->ss + fine.pure_error->ss == doctest::Approx(fine.residual.ss).epsilon(1e-6));
+    // A constant response, and one whose squares overflow, are refused.
+    CHECK_THROWS_WITH_AS(fit_model(ranges, model_terms("linear", factor_names(ranges)), actual, Eigen::VectorXd::Constant(bbd.runs(), 1.0)),
+                         doctest::Contains("the same in every run"), InputError);
+    Eigen::VectorXd huge = y;
+    huge(0) = 1e308;
+    CHECK_THROWS_WITH_AS(fit_model(ranges, model_terms("linear", factor_names(ranges)), actual, huge), doctest::Contains("overflow"),
+                         InputError);
+  }
+
+  TEST_CASE("actual coding keeps its digits where a factor's offset is large against its range") {
+    // B^2's Type III sum of squares in actual units does not depend on A's offset.
+    const Design bbd = box_behnken(3, 3);
+    SeededRandom rng(9);
+    Eigen::VectorXd y(bbd.runs());
+    for (Eigen::Index r = 0; r < y.size(); ++r)
+      y(r) = 3 + bbd.coded(r, 0) + 0.4 * bbd.coded(r, 1) * bbd.coded(r, 1) + 0.05 * normal_deviate(rng);
+    const auto fit_with_a_from = [&](double a_low) {
+      const std::vector<FactorRange> ranges{{"A", a_low, a_low + 10}, {"B", 0.2, 0.35}, {"C", 0.3, 0.5}};
+      return fit_model(ranges, model_terms("quadratic", factor_names(ranges)), coded_to_actual(bbd.coded, ranges), y, "Y",
+                       Coding::actual);
+    };
+    const ModelFit near = fit_with_a_from(0.0), far = fit_with_a_from(1e6);
+    CHECK(far.term("B2").anova.ss == doctest::Approx(near.term("B2").anova.ss).epsilon(1e-8));
+    CHECK(far.term("B2").anova.p == doctest::Approx(near.term("B2").anova.p).epsilon(1e-8));
   }
 
   TEST_CASE("agreement: the difference of two means in standard errors") {

@@ -167,6 +167,9 @@ TEST_SUITE("cli") {
     CHECK(points[1].at("actual").at("G").as_number() == doctest::Approx(0.35));
     CHECK(points[4].at("actual").at("A").as_number() == doctest::Approx(0.2));
     CHECK(points[2].at("actual").at("B").as_number() == doctest::Approx(0.6));
+    r = run(dir, {"steepest", "--model", pb_json, "--step", "0.5", "--factors", "G,C,G"});
+    CHECK(r.status != 0);
+    CHECK(r.err.find("--factors: 'G' is listed twice") != std::string::npos);
 
     const std::string bbd_json = (dir / "bbd.json").string();
     r = run(dir, {"anova", "--data", data("table8_box_behnken.csv"), "--factors", "G,C,E,A", "--response", "Y_deg",
@@ -201,6 +204,10 @@ TEST_SUITE("cli") {
     CHECK(r.out.find("-21.90") != std::string::npos);
     CHECK(r.out.find("run 2") != std::string::npos);
     CHECK(read_csv(t7).numeric_column("relative_error_pct")[0] == doctest::Approx(-21.898).epsilon(1e-4));
+    r = run(dir, {"relative-error", "--data", data("table7_steepest_ascent.csv"), "--response", "repose_angle_deg", "--measured", "0"});
+    CHECK(r.status != 0);
+    CHECK(r.out.empty());  // refused before any table row
+    CHECK(r.err.find("--measured is 0") != std::string::npos);
 
     // --reduce on the full quadratic runs and records what it removed.
     const std::string reduced = (dir / "reduced.json").string();

@@ -45,6 +45,23 @@ TEST_SUITE("optimize") {
     for (const auto& p : r.samples) CHECK(p.coded[0] + p.coded[1] == doctest::Approx(0.5).epsilon(1e-7));
   }
 
+  TEST_CASE("a point on the target scores desirability 1 where a limit is the target") {
+    const PolynomialModel m = model_of("linear", {0.0, 1.0, 1.0}, 2);
+    OptimizeOptions o;
+    o.target = 0.3;  // x1 + x2 = 0.3 holds to rounding only, a hair beyond a limit
+    o.lower = 0.3;
+    o.upper = 0.3;
+    o.samples = 8;
+    const OptimizeResult r = optimize_to_target(m, o);
+    CHECK(r.choice.desirability == 1.0);
+    bool any_off_by_rounding = r.choice.predicted != o.target;
+    for (const auto& p : r.samples) {
+      CHECK(p.desirability == 1.0);
+      any_off_by_rounding = any_off_by_rounding || p.predicted != o.target;
+    }
+    CHECK(any_off_by_rounding);  // the case this test is for
+  }
+
   TEST_CASE("a sphere: the nearest surface point lies on the ray to the reference") {
     const PolynomialModel m = model_of("terms:A2,B2,C2", {0.0, 1.0, 1.0, 1.0}, 3);
     OptimizeOptions o;

@@ -8,6 +8,7 @@
 #include "test_support.hpp"
 #include "tilth_calibrate/anova.hpp"
 #include "tilth_calibrate/design.hpp"
+#include "tilth_calibrate/errors.hpp"
 #include "tilth_calibrate/steepest.hpp"
 
 using namespace tilth::calibration;
@@ -119,6 +120,19 @@ TEST_SUITE("paper_pb") {
 }
 
 TEST_SUITE("steepest") {
+  TEST_CASE("effects at rounding noise give no direction") {
+    // A 2^2 design whose linear effects are exactly 0 (fitted as -2.2e-16).
+    Eigen::MatrixXd x(6, 2);
+    x << -1, -1, 1, -1, -1, 1, 1, 1, 0, 0, 0, 0;
+    Eigen::VectorXd y(6);
+    y << 2, 0, 0, 2, 1, 1.1;
+    const std::vector<FactorRange> ranges{{"A", -1, 1}, {"B", -1, 1}};
+    const PolynomialModel model = fit_model(ranges, model_terms("linear", factor_names(ranges)), x, y).polynomial();
+    SteepestOptions options;
+    options.rule = StepRule::sign;
+    CHECK_THROWS_WITH_AS(steepest_path(model, options), doctest::Contains("gradient is zero"), InputError);
+  }
+
   TEST_CASE("Table 7's path from the Table 5 fit, and its Eq. 1 relative errors") {
     const Screening s = load_table5();
     const PolynomialModel model = fit_table5(s).polynomial();

@@ -33,6 +33,7 @@ int relative_error(Arguments raw) {
   const std::string response = args.required("response");
   if (!args.has("measured")) throw UsageError("relative-error: option --measured is required");
   const double measured = *args.optional_number("measured");
+  if (measured == 0.0) throw UsageError("relative-error: --measured is 0, so a relative error is undefined");
 
   const CsvTable table = read_csv(data);
   const std::vector<double> values = table.numeric_column(response);

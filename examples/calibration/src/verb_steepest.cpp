@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "cli.hpp"
 #include "tilth_calibrate/csv.hpp"
 #include "tilth_calibrate/errors.hpp"
@@ -47,11 +49,15 @@ int steepest(Arguments raw) {
   else throw UsageError(fmt::format("steepest: --rule must be proportional or sign, not '{}'", rule));
   if (const auto moving = args.value("factors")) {
     for (const auto& name : cli::split_list(*moving)) {
+      std::size_t index = 0;
       try {
-        options.moving.push_back(model.factor_index(name));
+        index = model.factor_index(name);
       } catch (const InputError& e) {
         throw UsageError(fmt::format("steepest: --factors: {}", e.what()));
       }
+      if (std::find(options.moving.begin(), options.moving.end(), index) != options.moving.end())
+        throw UsageError(fmt::format("steepest: --factors: '{}' is listed twice", name));
+      options.moving.push_back(index);
     }
   }
   if (const auto from = args.value("from")) options.start_coded = cli::parse_assignments_coded("from", *from, model);

@@ -7,8 +7,10 @@
 #include <boost/math/distributions/fisher_f.hpp>
 #include <boost/math/distributions/students_t.hpp>
 #include <cmath>
+#include <limits>
 #include <map>
 
+#include "tilth_calibrate/csv.hpp"
 #include "tilth_calibrate/errors.hpp"
 #include "tilth_calibrate/quantiles.hpp"
 
@@ -30,14 +32,17 @@ void check_estimable(const Eigen::MatrixXd& x, const std::vector<std::string>& n
   std::vector<std::string> aliased;
   std::string details;
   for (Eigen::Index j = 0; j < x.cols(); ++j) {
+    // A column of coded entries no larger than rounding noise is zero: a centre coded as
+    // -5.6e-16 makes ABC of a Box-Behnken design tiny, not an independent direction.
     const double norm = x.col(j).norm();
+    const bool zero = norm <= alias_tolerance * std::sqrt(static_cast<double>(n));
     Eigen::VectorXd v = x.col(j);
     for (int pass = 0; pass < 2; ++pass) v -= basis * (basis.transpose() * v);  // re-orthogonalise
-    if (norm == 0.0 || v.norm() <= alias_tolerance * norm) {
+    if (zero || v.norm() <= alias_tolerance * norm) {
       const std::string& name = names[static_cast<std::size_t>(j)];
       aliased.push_back(name);
       std::string combination;
-      if (norm == 0.0) {
+      if (zero) {
         combination = "0 (the column is zero in every run)";
       } else {
         Eigen::MatrixXd earlier(n, static_cast<Eigen::Index>(kept.size()));
@@ -174,7 +179,8 @@ double t_quantile(double probability, double df) {
 
 double relative_error_percent(double simulated, double measured) {
   if (measured == 0.0) throw InputError("the measured value is 0: a relative error is undefined");
-  return (simulated - measured) / measured * 100.0;
+  // Over |measured|: the sign says whether the simulation lies above, for a negative value too.
+  return (simulated - measured) / std::abs(measured) * 100.0;
 }
 
 Agreement agreement(double simulated_mean, double simulated_sd, int simulated_runs, double measured_mean, double measured_sd,
@@ -278,6 +284,15 @@ ModelFit fit_model(std::vector<FactorRange> factors, std::vector<Term> terms, co
   const double mean = y.mean();
   const double ss_total = (y.array() - mean).square().sum();
   const double ss_residual = fit.residuals.squaredNorm();
+  if (!std::isfinite(ss_total) || !std::isfinite(ss_residual))
+    throw InputError(fmt::format("the sums of squares of {} overflow (largest |value| {}): rescale the response", fit.response,
+                                 y.cwiseAbs().maxCoeff()));
+  // A constant response (to rounding) has every sum of squares 0: each F would be 0/0 of noise.
+  const double largest = y.cwiseAbs().maxCoeff();
+  const double rounding = 64.0 * std::numeric_limits<double>::epsilon() * largest;
+  if (ss_total <= static_cast<double>(n) * rounding * rounding)
+    throw InputError(fmt::format("{} is the same in every run ({}): there is no variation for a model to explain", fit.response,
+                                 format_number(mean)));
   const double df_residual = static_cast<double>(n - p);
   const double ms_residual = df_residual > 0 ? ss_residual / df_residual : not_available;
   fit.mean = mean;
@@ -286,12 +301,12 @@ ModelFit fit_model(std::vector<FactorRange> factors, std::vector<Term> terms, co
   fit.model = make_line(std::max(ss_total - ss_residual, 0.0), static_cast<double>(p - 1), ms_residual, df_residual);
 
   // Type III: each term's extra sum of squares given all the others, beta_j^2 / [(X'X)^-1]_jj.
-  LeastSquares actual_fit;
-  const bool need_actual_fit = coding == Coding::actual || !is_hierarchical(terms);
-  if (need_actual_fit) actual_fit = solve_least_squares(model_matrix(terms, actual), y);
-  const LeastSquares& ss_basis = coding == Coding::actual ? actual_fit : coded;
-
+  // A hierarchical model's actual coefficients and covariance come from the coded fit by an
+  // exact linear map; a least-squares fit in actual units would lose digits where a factor's
+  // offset is large against its range (1e6 +- 5).
   fit.hierarchical = is_hierarchical(terms);
+  LeastSquares actual_fit;
+  if (!fit.hierarchical) actual_fit = solve_least_squares(model_matrix(terms, actual), y);
   fit.actual_equation_exact = fit.hierarchical;
   Eigen::VectorXd coef_actual;
   Eigen::MatrixXd cov_actual;
@@ -318,8 +333,10 @@ ModelFit fit_model(std::vector<FactorRange> factors, std::vector<Term> terms, co
       e.se_actual = std::sqrt(ms_residual * cov_actual(j, j));
     }
     if (j > 0) {
-      const double b = ss_basis.coef(j);
-      e.anova = make_line(b * b / ss_basis.unscaled_covariance(j, j), 1.0, ms_residual, df_residual);
+      const bool in_actual = coding == Coding::actual;
+      const double b = in_actual ? coef_actual(j) : coded.coef(j);
+      const double variance = in_actual ? cov_actual(j, j) : coded.unscaled_covariance(j, j);
+      e.anova = make_line(b * b / variance, 1.0, ms_residual, df_residual);
       const double centred = (x_coded.col(j).array() - x_coded.col(j).mean()).square().sum();
       e.vif = coded.unscaled_covariance(j, j) * centred;
     }
@@ -348,9 +365,15 @@ ModelFit fit_model(std::vector<FactorRange> factors, std::vector<Term> terms, co
   fit.saturated = df_lack <= 0;
   if (df_pure > 0) {
     fit.pure_error = make_line(ss_pure, df_pure, not_available, 0);
-    double ss_lack = ss_residual - ss_pure;
-    if (std::abs(ss_lack) <= 1e-12 * ss_total) ss_lack = 0.0;  // rounding noise of a zero
-    fit.lack_of_fit = make_line(std::max(ss_lack, 0.0), df_lack, fit.pure_error->ms, df_pure);
+    // From the point means, not as residual - pure error: no cancellation of two near sums.
+    double ss_lack = 0.0;
+    for (const auto& [key, rows] : groups) {
+      double observed = 0.0, fitted = 0.0;
+      for (Eigen::Index r : rows) observed += y(r), fitted += fit.fitted(r);
+      const double count = static_cast<double>(rows.size());
+      ss_lack += count * (observed / count - fitted / count) * (observed / count - fitted / count);
+    }
+    fit.lack_of_fit = make_line(ss_lack, df_lack, fit.pure_error->ms, df_pure);
     if (df_lack <= 0) fit.lack_of_fit->ms = not_available;
   }
 
@@ -387,9 +410,10 @@ ModelFit fit_model(std::vector<FactorRange> factors, std::vector<Term> terms, co
   if (fit.saturated) {
     fit.notes.push_back(fmt::format(
         "the model is saturated: {} terms for {} distinct design points leave no degrees of freedom for lack of fit, "
-        "so the model reproduces every distinct point and R^2 = {:.6g} only reflects {}; it is no evidence that "
-        "the model fits or predicts",
-        p, groups.size(), fit.r2, df_pure > 0 ? "the replicate (pure error) scatter" : "nothing at all"));
+        "so the model reproduces every distinct point and R^2 = {:.6g} {}; it is no evidence that the model fits or "
+        "predicts",
+        p, groups.size(), fit.r2,
+        df_pure > 0 ? "only measures the replicate (pure error) scatter" : "holds by construction (the fit passes through every run)"));
   }
   if (!fit.pure_error)
     fit.notes.push_back("no replicated points: pure error and lack of fit cannot be separated");

@@ -121,7 +121,9 @@ OptimizeResult optimize_to_target(const PolynomialModel& model, const OptimizeOp
   auto make_point = [&](std::vector<double> coded) {
     SolutionPoint p;
     p.predicted = model.predict_coded(coded);
-    p.desirability = result.desirability(p.predicted);
+    // On the target to the solver's tolerance is on the target: a limit set at the target
+    // would otherwise score a point a hair beyond it 0.
+    p.desirability = result.desirability(std::abs(p.predicted - options.target) <= tol ? options.target : p.predicted);
     p.distance_to_reference = distance(coded, reference);
     p.actual = model.to_actual(coded);
     p.coded = std::move(coded);

@@ -27,6 +27,12 @@ SteepestPath steepest_path(const PolynomialModel& model, const SteepestOptions& 
   path.first_order = model.is_first_order();
   path.gradient_coded = model.gradient_coded(start);
   const double sense = options.ascent ? 1.0 : -1.0;
+  // A component at the rounding noise of the coefficients (-2.2e-16 of a fit whose effects are
+  // exactly 0) is no direction: it is zero.
+  double coefficient_scale = 0.0;
+  for (const double c : model.coef_coded) coefficient_scale = std::max(coefficient_scale, std::abs(c));
+  for (double& g : path.gradient_coded)
+    if (std::abs(g) <= 1e-12 * coefficient_scale) g = 0.0;
 
   double key_size = 0.0;
   for (std::size_t f = 0; f < k; ++f)

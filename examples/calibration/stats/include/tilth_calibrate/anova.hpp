@@ -142,7 +142,8 @@ struct EffectScreening {
 };
 EffectScreening standardised_effects(const ModelFit& fit, double alpha = 0.05);
 
-// (simulated - measured) / measured * 100, signed (Eq. 1 of the seed paper).
+// (simulated - measured) / |measured| * 100, signed: positive where the simulation lies above
+// (Eq. 1 of the seed paper, whose measured values are positive).
 double relative_error_percent(double simulated, double measured);
 
 // A simulated mean against a measured one, in units of the standard error of their
