@@ -14,6 +14,7 @@
 #include "tilth_calibrate/anova.hpp"
 #include "tilth_calibrate/design.hpp"
 #include "tilth_calibrate/errors.hpp"
+#include "tilth_calibrate/model_json.hpp"
 #include "tilth_calibrate/random.hpp"
 
 using namespace tilth::calibration;
@@ -333,6 +334,18 @@ TEST_SUITE("anova") {
     huge(0) = 1e308;
     CHECK_THROWS_WITH_AS(fit_model(ranges, model_terms("linear", factor_names(ranges)), actual, huge), doctest::Contains("overflow"),
                          InputError);
+  }
+
+  TEST_CASE("a fit of the intercept alone: R^2 0 and a formula --model reads back") {
+    const std::vector<FactorRange> ranges{{"A", -1, 1}, {"B", -1, 1}};
+    Eigen::MatrixXd x(5, 2);
+    x << -1, -1, 1, -1, -1, 1, 1, 1, 0, 0;
+    const Eigen::VectorXd y = (Eigen::VectorXd(5) << 0.3, 0.1, 0.7, 0.2, 0.9).finished();
+    const ModelFit fit = fit_model(ranges, model_terms("terms:1", factor_names(ranges)), x, y);
+    CHECK(fit.r2 == 0.0);
+    const std::string formula = model_fit_to_json(fit).at("formula").as_string();
+    CHECK(formula == "terms:1");
+    CHECK(model_terms(formula, factor_names(ranges)).size() == 1);
   }
 
   TEST_CASE("actual coding keeps its digits where a factor's offset is large against its range") {

@@ -45,6 +45,17 @@ TEST_SUITE("optimize") {
     for (const auto& p : r.samples) CHECK(p.coded[0] + p.coded[1] == doctest::Approx(0.5).epsilon(1e-7));
   }
 
+  TEST_CASE("a model of the intercept alone is no calibration, and says so") {
+    const PolynomialModel m = model_of("terms:1", {3.0}, 2);
+    OptimizeOptions o;
+    for (const double target : {3.0, 4.0}) {
+      o.target = target;
+      const OptimizeResult r = optimize_to_target(m, o);
+      CHECK(r.attainable == (target == 3.0));
+      CHECK_MESSAGE(r.rule.find("no factor term (the intercept alone), so every point predicts 3") != std::string::npos, r.rule);
+    }
+  }
+
   TEST_CASE("a point on the target scores desirability 1 where a limit is the target") {
     const PolynomialModel m = model_of("linear", {0.0, 1.0, 1.0}, 2);
     OptimizeOptions o;

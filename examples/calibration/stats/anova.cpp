@@ -377,7 +377,9 @@ ModelFit fit_model(std::vector<FactorRange> factors, std::vector<Term> terms, co
     if (df_lack <= 0) fit.lack_of_fit->ms = not_available;
   }
 
-  fit.r2 = ss_total > 0 ? 1.0 - ss_residual / ss_total : not_available;
+  // With the intercept in every model, R^2 >= 0, and the intercept alone explains nothing: a
+  // +-2e-16 there is rounding.
+  fit.r2 = ss_total > 0 ? (p == 1 ? 0.0 : std::max(0.0, 1.0 - ss_residual / ss_total)) : not_available;
   if (df_residual > 0 && ss_total > 0) fit.adj_r2 = 1.0 - ms_residual / (ss_total / static_cast<double>(n - 1));
 
   std::vector<std::size_t> full_leverage;

@@ -32,6 +32,7 @@ json::Value model_fit_to_json(const ModelFit& fit) {
   doc.set("coding", fit.coding == Coding::coded ? "coded" : "actual");
   std::string formula = "terms:";
   for (std::size_t j = 1; j < fit.terms.size(); ++j) formula += (j > 1 ? "," : "") + fit.terms[j].name;
+  if (fit.terms.size() <= 1) formula += "1";  // the intercept alone, as --model reads it
   doc.set("formula", formula);
   doc.set("hierarchical", fit.hierarchical);
   doc.set("actual_equation_exact", fit.actual_equation_exact);

@@ -175,10 +175,16 @@ OptimizeResult optimize_to_target(const PolynomialModel& model, const OptimizeOp
     }
   }
 
+  // A model reduced to its intercept predicts one value everywhere: no point is calibrated.
+  const bool no_factor_term = std::all_of(model.terms.begin(), model.terms.end(), [](const Term& t) { return t.is_intercept(); });
+  const std::string flat = no_factor_term ? fmt::format("the model has no factor term (the intercept alone), so every point predicts "
+                                                        "{:.6g} and none is a calibration; ",
+                                                        model.coef_coded.front())
+                                          : "";
   result.attainable = result.box_min <= options.target + tol && result.box_max >= options.target - tol;
   if (!result.attainable) {
     result.choice = options.target < result.box_min ? result.box_min_point : result.box_max_point;
-    result.rule = fmt::format(
+    result.rule = flat + fmt::format(
         "the target {} is outside the model's range over the box [{:.6g}, {:.6g}]; the choice is the point of the "
         "box where the model comes closest to it",
         options.target, result.box_min, result.box_max);
@@ -230,7 +236,7 @@ OptimizeResult optimize_to_target(const PolynomialModel& model, const OptimizeOp
   }
   if (!choice) throw InputError("the optimiser found no point on the target surface although the box spans the target");
   result.choice = std::move(*choice);
-  result.rule = fmt::format(
+  result.rule = flat + fmt::format(
       "nearest point (Euclidean distance in coded units) of the solution set {{x in box : {}(x) = {}}} to the "
       "reference point",
       model.response, options.target);

@@ -37,8 +37,8 @@ std::string format_p_value(double p) {
 }
 
 std::string format_anova(const ModelFit& fit) {
-  std::string out = fmt::format("ANOVA for {} ({} runs, {} terms, Type III sums of squares on {} factors)\n",
-                                fit.response, fit.runs(), fit.parameters(),
+  std::string out = fmt::format("ANOVA for {} ({} runs, {} term{}, Type III sums of squares on {} factors)\n",
+                                fit.response, fit.runs(), fit.parameters(), fit.parameters() == 1 ? "" : "s",
                                 fit.coding == Coding::coded ? "coded" : "actual-unit");
   out += fmt::format("{:<14}{:>14}{:>5}{:>14}{:>12}{:>10}\n", "Source", "Sum of sq.", "df", "Mean square", "F value", "p-value");
   out += line("Model", fit.model);
