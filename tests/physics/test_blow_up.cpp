@@ -27,6 +27,20 @@ tilth::testing::SoilWorld pile(double time_step) {
   return world;
 }
 
+// One 1 mm soil sphere on a plane of the wall material, and a material "tracer" that has no
+// model with either.
+struct TracerWorld {
+  tilth::testing::SoilWorld world{{"hertz_mindlin", {}}, 0.5, 0.5, 0.0};
+  tilth::MaterialId tracer;
+  TracerWorld() {
+    tilth::Material tracer_material = tilth::testing::seed_soil();
+    tracer_material.name = "tracer";
+    tracer = world.simulation->add_material(tracer_material);
+    world.add_plane(tilth::Vec3::Zero(), tilth::Vec3::UnitZ());
+    world.simulation->add_particle(tilth::Vec3(0, 0, 1e-3), 1e-3, world.soil);
+  }
+};
+
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 }  // namespace
 
@@ -49,13 +63,10 @@ TEST_SUITE("engine") {
   }
 
   TEST_CASE("a particle added during a run needs an interaction with every material it can meet") {
-    tilth::testing::SoilWorld world({"hertz_mindlin", {}}, 0.5, 0.5, 0.0);
+    TracerWorld setup;
+    auto& world = setup.world;
     auto& sim = *world.simulation;
-    tilth::Material tracer_material = tilth::testing::seed_soil();
-    tracer_material.name = "tracer";
-    const tilth::MaterialId tracer = sim.add_material(tracer_material);
-    world.add_plane(tilth::Vec3::Zero(), tilth::Vec3::UnitZ());
-    sim.add_particle(tilth::Vec3(0, 0, 1e-3), 1e-3, world.soil);
+    const tilth::MaterialId tracer = setup.tracer;
     sim.step();
     // Before, the first contact of a tracer read an empty model entry.
     CHECK_THROWS_WITH_AS(sim.add_particle(tilth::Vec3(0, 0, 3e-3), 1e-3, tracer),
@@ -100,13 +111,10 @@ TEST_SUITE("engine") {
   }
 
   TEST_CASE("a body given a material without models through geometry() is refused before it is stepped") {
-    tilth::testing::SoilWorld world({"hertz_mindlin", {}}, 0.5, 0.5, 0.0);
+    TracerWorld setup;
+    auto& world = setup.world;
     auto& sim = *world.simulation;
-    tilth::Material tracer_material = tilth::testing::seed_soil();
-    tracer_material.name = "tracer";
-    const tilth::MaterialId tracer = sim.add_material(tracer_material);  // no model with soil
-    world.add_plane(tilth::Vec3::Zero(), tilth::Vec3::UnitZ());
-    sim.add_particle(tilth::Vec3(0, 0, 1e-3), 1e-3, world.soil);
+    const tilth::MaterialId tracer = setup.tracer;
     sim.step();
     sim.geometry()[0].material = tracer;
     CHECK_THROWS_WITH_AS(sim.step(), doctest::Contains("geometry 'plane0' at t = "), tilth::Error);
@@ -115,13 +123,10 @@ TEST_SUITE("engine") {
   }
 
   TEST_CASE("a body an observer gives a material without models is refused after that observer") {
-    tilth::testing::SoilWorld world({"hertz_mindlin", {}}, 0.5, 0.5, 0.0);
+    TracerWorld setup;
+    auto& world = setup.world;
     auto& sim = *world.simulation;
-    tilth::Material tracer_material = tilth::testing::seed_soil();
-    tracer_material.name = "tracer";
-    const tilth::MaterialId tracer = sim.add_material(tracer_material);
-    world.add_plane(tilth::Vec3::Zero(), tilth::Vec3::UnitZ());
-    sim.add_particle(tilth::Vec3(0, 0, 1e-3), 1e-3, world.soil);
+    const tilth::MaterialId tracer = setup.tracer;
     // A tool driver that, at step 3, puts the plane in a material no model covers.
     struct Driver : tilth::Observer {
       tilth::Simulation* driven;
