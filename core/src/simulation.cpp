@@ -442,10 +442,11 @@ struct Simulation::Impl {
   std::vector<double> worst_by_thread;  // largest squared displacement since the rebuild
   std::atomic<std::size_t> gather_next{0};  // next particle block of the force gather
   double range_radius = 0.0;  // m, the largest sphere radius the ranges were computed for
-  // What the time step was sized for at set-up: the smallest radius (m) and the particle
-  // materials; a particle beyond them could need a shorter step.
-  double step_radius = 0.0;
-  std::vector<bool> step_materials;
+  // m, per material: the smallest radius the time step holds for (set at set-up, lowered for a
+  // particle that joins later with a step that still holds); infinity for a material the run
+  // has no particle of. A particle below it could need a shorter step.
+  std::vector<double> step_radius;
+  [[nodiscard]] bool stepped(std::size_t material) const { return std::isfinite(step_radius[material]); }
 
   // Asks every model how far it reaches for spheres up to `largest_radius` (R* <= R of the
   // larger sphere, and R* = R against a wall).
@@ -512,7 +513,7 @@ GeometryId Simulation::add_geometry(GeometryBody body) {
     // Added during a run: every particle material of the run (those set up for, which
     // add_particle still takes) must have a model for this wall.
     for (std::size_t m = 0; m < materials_.size(); ++m)
-      if (impl_->step_materials[m] && !impl_->pair_table[material_pair(m, body.material, materials_.size())])
+      if (impl_->stepped(m) && !impl_->pair_table[material_pair(m, body.material, materials_.size())])
         throw Error(fmt::format("geometry '{}': no interaction is defined between materials '{}' and '{}'", body.name,
                                 materials_[m].name, materials_[body.material].name));
   }
@@ -551,7 +552,7 @@ void Simulation::add_source(std::shared_ptr<abi::ParticleSource> source, Materia
   impl_->sources.push_back({std::move(source), material});
 }
 
-void Simulation::require_can_join(MaterialId material, double smallest_radius, const char* what) const {
+void Simulation::require_can_join(MaterialId material, double smallest_radius, const char* what) {
   // The pair table holds a model only where one was set; a contact of another pair would read
   // an empty entry.
   std::vector<bool> meets(materials_.size(), false);
@@ -563,19 +564,35 @@ void Simulation::require_can_join(MaterialId material, double smallest_radius, c
     if (meets[m] && !impl_->pair_table[material_pair(material, m, materials_.size())])
       throw Error(fmt::format("{}: no interaction is defined between materials '{}' and '{}'", what, materials_[material].name,
                               materials_[m].name));
-  if (!(smallest_radius >= impl_->step_radius) || !impl_->step_materials[material])
-    throw Error(fmt::format("{}: {}; one of material '{}' and radius {} m could need a shorter step: add it (or a source declaring it) "
+  if (smallest_radius >= impl_->step_radius[material]) return;
+  const double needed = time_step_needed(material, smallest_radius);
+  if (!(time_step_ <= needed))
+    throw Error(fmt::format("{}: {}; one of material '{}' and radius {} m needs a step of {} s or less: add it (or a source declaring it) "
                             "before set-up",
-                            what, set_up_for(), materials_[material].name, smallest_radius));
+                            what, set_up_for(), materials_[material].name, smallest_radius, needed));
+  impl_->step_radius[material] = smallest_radius;  // the step holds for it (a fixed step that short)
+}
+
+double Simulation::time_step_needed(MaterialId material, double radius) const {
+  // As initialise() sizes the step: the Rayleigh fraction (unless the step is fixed), and no
+  // longer than any model of the material allows.
+  double needed = settings_.time_step ? std::numeric_limits<double>::infinity()
+                                      : settings_.rayleigh_fraction * rayleigh_time(materials_[material], radius);
+  const double mass = materials_[material].density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+  for (std::size_t m = 0; m < materials_.size(); ++m)
+    if (const auto& entry = impl_->pair_table[material_pair(material, m, materials_.size())]; entry) {
+      const double critical = entry->model->critical_time_step(radius, mass);
+      if (!(critical >= needed)) needed = critical;  // a NaN reaches the caller's test
+    }
+  return needed;
 }
 
 std::string Simulation::set_up_for() const {
   std::string materials;
   for (std::size_t m = 0; m < materials_.size(); ++m)
-    if (impl_->step_materials[m]) materials += fmt::format("{}'{}'", materials.empty() ? "" : ", ", materials_[m].name);
-  return fmt::format("the time step ({} s) was fixed at set-up (initialise() or the first step) for particles of radius {} m and more, "
-                     "of materials {}",
-                     time_step_, impl_->step_radius, materials);
+    if (impl_->stepped(m))
+      materials += fmt::format("{}'{}' of radius {} m and more", materials.empty() ? "" : ", ", materials_[m].name, impl_->step_radius[m]);
+  return fmt::format("the time step ({} s) was fixed at set-up (initialise() or the first step) for particles of {}", time_step_, materials);
 }
 
 void Simulation::require_set_up_for_particles() const {
@@ -585,7 +602,7 @@ void Simulation::require_set_up_for_particles() const {
     if (material >= materials_.size())
       throw Error(fmt::format("particle {} at t = {} s has material id {}, out of range: changed through particles()", p.id[k], time_,
                               material));
-    if (!(p.radius[k] >= impl_->step_radius && std::isfinite(p.radius[k])) || !impl_->step_materials[material])
+    if (!(p.radius[k] >= impl_->step_radius[material] && std::isfinite(p.radius[k])))
       throw Error(fmt::format("particle {} at t = {} s has radius {} m and material '{}', changed through particles(); {}", p.id[k], time_,
                               p.radius[k], materials_[material].name, set_up_for()));
   }
@@ -597,7 +614,7 @@ void Simulation::require_set_up_for_bodies() const {
       throw Error(fmt::format("geometry '{}' at t = {} s has no shape or a material id out of range: changed through geometry()", body.name,
                               time_));
     for (std::size_t m = 0; m < materials_.size(); ++m)
-      if (impl_->step_materials[m] && !impl_->pair_table[material_pair(m, body.material, materials_.size())])
+      if (impl_->stepped(m) && !impl_->pair_table[material_pair(m, body.material, materials_.size())])
         throw Error(fmt::format("geometry '{}' at t = {} s: no interaction is defined between materials '{}' and '{}' (its material was "
                                 "changed through geometry())",
                                 body.name, time_, materials_[m].name, materials_[body.material].name));
@@ -730,8 +747,9 @@ void Simulation::initialise() {
     spin->limit_ns = spin_limit_ns();
     spin->budget_ns.store(std::max<std::int64_t>(spin->limit_ns, 0), std::memory_order_relaxed);
   }
-  impl.step_radius = min_radius;
-  impl.step_materials = particle_material;
+  impl.step_radius.assign(n, std::numeric_limits<double>::infinity());
+  for (std::size_t a = 0; a < n; ++a)
+    if (particle_material[a]) impl.step_radius[a] = min_radius;
   initialised_ = true;
   for (auto& observer : impl.observers) observer->on_start(*this);
 }

@@ -76,18 +76,24 @@ TEST_SUITE("engine") {
     sim.step();
   }
 
-  TEST_CASE("a particle the time step was not sized for is refused after the first step") {
+  TEST_CASE("a particle the time step does not hold for is refused after the first step") {
     tilth::testing::SoilWorld world({"hertz_mindlin", {}}, 0.5, 0.5, 0.0);
     auto& sim = *world.simulation;
+    // A material 100 times stiffer than the soil, with its models, but no particle at set-up.
+    tilth::Material stiff_material = tilth::testing::seed_soil();
+    stiff_material.name = "stiff";
+    stiff_material.shear_modulus *= 100.0;
+    const tilth::MaterialId stiff = sim.add_material(stiff_material);
+    const tilth::Parameters parameters = tilth::testing::with_extra({"hertz_mindlin", {}}, 0.5, 0.5, 0.0);
+    for (const tilth::MaterialId other : {world.soil, world.wall, stiff}) sim.set_interaction(stiff, other, "hertz_mindlin", parameters);
     world.add_plane(tilth::Vec3::Zero(), tilth::Vec3::UnitZ());
     sim.add_particle(tilth::Vec3(0, 0, 1e-3), 1e-3, world.soil);
     sim.step();
-    // The step was sized for 1 mm spheres of soil: a smaller one, or one of the wall's material
-    // (models set, but no particle of it at set-up), could need a shorter step.
+    // The step was sized for 1 mm spheres of soil: a smaller one, or a stiff one, needs a shorter step.
     CHECK_THROWS_WITH_AS(sim.add_particle(tilth::Vec3(0, 0, 3e-3), 0.5e-3, world.soil),
                          doctest::Contains("add_particle: the time step"), tilth::Error);
-    CHECK_THROWS_WITH_AS(sim.add_particle(tilth::Vec3(0, 0, 3e-3), 1e-3, world.wall),
-                         doctest::Contains("of materials 'soil'; one of material 'wall'"), tilth::Error);
+    CHECK_THROWS_WITH_AS(sim.add_particle(tilth::Vec3(0, 0, 3e-3), 1e-3, stiff),
+                         doctest::Contains("'soil' of radius 0.001 m and more; one of material 'stiff'"), tilth::Error);
     CHECK_THROWS_WITH_AS(sim.add_particle(tilth::Vec3(0, 0, 3e-3), std::numeric_limits<double>::infinity(), world.soil),
                          doctest::Contains("positive and finite"), tilth::Error);
     // So is a source declaring smaller radii.
@@ -99,15 +105,41 @@ TEST_SUITE("engine") {
     CHECK_THROWS_WITH_AS(sim.add_source(tilth::make_insertion(pour, 3), world.soil), doctest::Contains("add_source: the time step"),
                          tilth::Error);
     CHECK(sim.particles().size() == 1);
-    sim.add_particle(tilth::Vec3(0, 0, 4e-3), 2e-3, world.soil);  // larger: the contact search widens its reach
+    // The step holds for these: a larger sphere (the contact search widens its reach), one of the
+    // wall's material (the soil's properties under another name), a source of the same sizes.
+    sim.add_particle(tilth::Vec3(0, 0, 4e-3), 2e-3, world.soil);
+    sim.add_particle(tilth::Vec3(0, 0, 7e-3), 1e-3, world.wall);
     pour.sizes = tilth::SizeDistribution::fixed(1e-3);
-    sim.add_source(tilth::make_insertion(pour, 3), world.soil);  // the sizes set up for join as before
+    sim.add_source(tilth::make_insertion(pour, 3), world.soil);
     sim.step(10);
-    CHECK(sim.particles().size() == 5);
+    CHECK(sim.particles().size() == 6);
     // A radius shrunk through particles() is caught at the next step, before it is stepped.
     sim.particles().radius[0] = 0.4e-3;
     CHECK_THROWS_WITH_AS(sim.step(), doctest::Contains("changed through particles(); the time step"), tilth::Error);
     CHECK(sim.step_count() == 11);
+  }
+
+  TEST_CASE("a fixed step is the caller's, as at set-up: a smaller particle joins under it") {
+    tilth::testing::SoilWorld world({"hertz_mindlin", {}}, 0.5, 0.5, 0.0);
+    auto& sim = *world.simulation;
+    world.add_plane(tilth::Vec3::Zero(), tilth::Vec3::UnitZ());
+    sim.add_particle(tilth::Vec3(0, 0, 1e-3), 1e-3, world.soil);
+    sim.initialise();
+    const double sized = sim.time_step();
+    CHECK(sim.time_step_needed(world.soil, 1e-3) == doctest::Approx(sized));  // the rule initialise() sized it by
+    CHECK(sim.time_step_needed(world.soil, 0.5e-3) == doctest::Approx(0.5 * sized));  // Rayleigh: in proportion to R
+
+    tilth::testing::SoilWorld fixed({"hertz_mindlin", {}}, 0.5, 0.5, 0.0);
+    auto& short_step = *fixed.simulation;
+    short_step.settings().time_step = 0.1 * sized;
+    fixed.add_plane(tilth::Vec3::Zero(), tilth::Vec3::UnitZ());
+    short_step.add_particle(tilth::Vec3(0, 0, 1e-3), 1e-3, fixed.soil);
+    short_step.step();
+    // Hertz-Mindlin sets no critical step of its own, so only the caller's fixed step limits.
+    CHECK(short_step.time_step_needed(fixed.soil, 0.5e-3) >= short_step.time_step());
+    short_step.add_particle(tilth::Vec3(0, 0, 4e-3), 0.5e-3, fixed.soil);
+    short_step.step(10);  // the half-size sphere is set up for now: no refusal at the next step
+    CHECK(short_step.particles().size() == 2);
   }
 
   TEST_CASE("a body given a material without models through geometry() is refused before it is stepped") {

@@ -111,6 +111,10 @@ class Simulation {
   [[nodiscard]] double time() const { return time_; }
   [[nodiscard]] std::uint64_t step_count() const { return steps_; }
   [[nodiscard]] double time_step() const { return time_step_; }
+  // The longest step (s) a sphere of `material` and `radius` (m) allows, as initialise() sizes
+  // the step: the Rayleigh fraction (unless time_step is fixed) and each model's critical step.
+  // A particle added after set-up joins where time_step() is no longer than this.
+  [[nodiscard]] double time_step_needed(MaterialId material, double radius) const;
   [[nodiscard]] std::size_t contact_count() const;       // particle pairs exerting a force now
   [[nodiscard]] std::size_t wall_contact_count() const;  // particle-geometry contacts now
   [[nodiscard]] double mean_coordination() const;        // 2 contacts / particles
@@ -128,8 +132,8 @@ class Simulation {
   // After set-up, a particle or source of `material` with radii from `smallest_radius` joins a
   // run: it needs a model for every material it can meet, and the time step, fixed at set-up
   // for the materials and the smallest radius present then, must hold for it (`what` names the
-  // call in the error).
-  void require_can_join(MaterialId material, double smallest_radius, const char* what) const;
+  // call in the error); where it does, the run is set up for that radius from now on.
+  void require_can_join(MaterialId material, double smallest_radius, const char* what);
   // "the time step (...) was fixed at set-up for particles of radius R m and more, of materials ...".
   [[nodiscard]] std::string set_up_for() const;
   // Throw when particles() or geometry() were changed into what the run was not set up for: a
