@@ -141,14 +141,32 @@ class Rectangle final : public abi::GeometryShape {
   double half_x_, half_y_;
 };
 
+// A mesh's triangles without those of no area (a sliver along a line, three equal corners),
+// which CAD exports contain: they have no surface, and their edges would count as contact
+// features. Throws for a non-finite vertex, and when no triangle is left.
+std::vector<Triangle> without_degenerate(std::vector<Triangle> triangles) {
+  if (triangles.empty()) throw Error("a mesh needs at least one triangle");
+  Vec3 lower = Vec3::Constant(infinity), upper = Vec3::Constant(-infinity);
+  for (std::size_t k = 0; k < triangles.size(); ++k)
+    for (const Vec3* v : {&triangles[k].a, &triangles[k].b, &triangles[k].c}) {
+      if (!v->allFinite())
+        throw Error(fmt::format("triangle {} of the mesh has a non-finite vertex ({}, {}, {})", k + 1, v->x(), v->y(), v->z()));
+      lower = lower.cwiseMin(*v);
+      upper = upper.cwiseMax(*v);
+    }
+  const double size = (upper - lower).maxCoeff();
+  std::erase_if(triangles, [&](const Triangle& t) { return !((t.b - t.a).cross(t.c - t.a).norm() > 1e-14 * size * size); });
+  if (triangles.empty()) throw Error("the mesh has no triangle of non-zero area");
+  return triangles;
+}
+
 // Triangles binned into a uniform grid, so a query tests only the triangles near it. The
 // triangles' shared edges and vertices are found once (corners welded within a tolerance), so
 // that a sphere is seen to touch an edge or vertex only where no triangle sharing it is nearer:
 // a sphere on a face next to a coplanar neighbour touches the face, not also the shared edge.
 class Mesh final : public abi::GeometryShape {
  public:
-  explicit Mesh(std::vector<Triangle> triangles) : triangles_(std::move(triangles)) {
-    if (triangles_.empty()) throw Error("a mesh needs at least one triangle");
+  explicit Mesh(std::vector<Triangle> triangles) : triangles_(without_degenerate(std::move(triangles))) {
     // Element ids (patches, then edges, then vertices) must fit the contact's 32-bit element.
     if (triangles_.size() > std::numeric_limits<std::uint32_t>::max() / 8)
       throw Error(fmt::format("a mesh of {} triangles is too large (at most {})", triangles_.size(),
@@ -167,6 +185,15 @@ class Mesh final : public abi::GeometryShape {
     const Vec3 extent = (upper_ - lower_).cwiseMax(1e-12);
     cell_ = std::max(2.0 * edge_sum / (3.0 * static_cast<double>(triangles_.size())), extent.maxCoeff() / 256.0);
     tolerance_ = 1e-9 * extent.maxCoeff();
+    // At most a few bins per triangle: a few small triangles far apart would otherwise span a
+    // 256^3 grid (400 MB of empty bins).
+    const double bin_budget = std::max(4096.0, 16.0 * static_cast<double>(triangles_.size()));
+    const auto grid_cells = [&] {
+      double cells = 1.0;
+      for (int d = 0; d < 3; ++d) cells *= std::max(1.0, std::ceil(extent[d] / cell_));
+      return cells;
+    };
+    while (grid_cells() > bin_budget) cell_ *= 1.01 * std::cbrt(grid_cells() / bin_budget);
     for (int d = 0; d < 3; ++d) cells_[d] = std::max(1L, static_cast<long>(std::ceil(extent[d] / cell_)));
     bins_.assign(static_cast<std::size_t>(cells_[0] * cells_[1] * cells_[2]), {});
     for (std::uint32_t k = 0; k < triangles_.size(); ++k) {
@@ -615,7 +642,14 @@ const BuiltinShapeFactory cone_factory{
 const BuiltinShapeFactory mesh_factory{"mesh", "triangle mesh from an ASCII or binary STL file", "file, scale",
                                        [](plugin::ParameterReader& p) {
                                          const double scale = p.number_or("scale", 1.0, 0.0, huge);
-                                         return make_mesh(read_stl(p.text("file"), scale));
+                                         if (!(scale > 0.0)) throw Error(fmt::format("mesh: scale must be positive, got {}", scale));
+                                         const std::string file = p.text("file");
+                                         std::vector<Triangle> triangles = read_stl(file, scale);
+                                         try {
+                                           return make_mesh(std::move(triangles));
+                                         } catch (const Error& e) {
+                                           throw Error(fmt::format("{}: {}", file, e.what()));
+                                         }
                                        }};
 
 }  // namespace

@@ -122,6 +122,25 @@ TEST_SUITE("geometry") {
     CHECK(normal_of(near_fold[0]).isApprox(Vec3::UnitZ(), 1e-12));
   }
 
+  TEST_CASE("mesh: triangles of no area are dropped, non-finite vertices refused") {
+    // A floor of two triangles and, at the impact point, a sliver (three collinear corners) and a
+    // point triangle, as CAD exports contain: the sphere touches the floor once, as without them.
+    const Vec3 a(-0.1, -0.1, 0), b(0.1, -0.1, 0), c(0.1, 0.1, 0), d(-0.1, 0.1, 0);
+    std::vector<tilth::Triangle> floor{{a, b, c}, {a, c, d}};
+    const auto clean = contacts_of(*tilth::make_mesh(floor), Vec3(0.0, 0.0, 0.0009), 0.001);
+    floor.push_back({Vec3(-0.01, 0, 0), Vec3(0.01, 0, 0), Vec3(0.0, 0, 0)});
+    floor.push_back({Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(0, 0, 0)});
+    const auto with_degenerate = contacts_of(*tilth::make_mesh(floor), Vec3(0.0, 0.0, 0.0009), 0.001);
+    REQUIRE(clean.size() == 1);
+    REQUIRE(with_degenerate.size() == 1);
+    CHECK(with_degenerate[0].overlap == doctest::Approx(clean[0].overlap));
+    CHECK(normal_of(with_degenerate[0]).isApprox(Vec3::UnitZ(), 1e-12));
+    CHECK_THROWS_WITH_AS(tilth::make_mesh({{Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(1, 1, 1) * 0.0}}), doctest::Contains("no triangle of non-zero area"),
+                         tilth::Error);
+    floor.push_back({Vec3(0, 0, 0), Vec3(std::nan(""), 0, 0), Vec3(0, 1, 0)});
+    CHECK_THROWS_WITH_AS(tilth::make_mesh(floor), doctest::Contains("triangle 5 of the mesh has a non-finite vertex"), tilth::Error);
+  }
+
   TEST_CASE("mesh: a sphere near a vertex shared by coplanar triangles touches once") {
     // A flat hexagon of six triangles around the origin; the sphere is over sector 0 (0-60 deg)
     // close to the centre, where sectors 1 and 2 have closest points on their edges and sectors
