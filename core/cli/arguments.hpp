@@ -24,4 +24,22 @@ inline std::uint64_t whole_number(const std::string& option, const std::string& 
   return value;
 }
 
+// A stepping-thread count, 1 to 1024 (more would be a typo: each thread spins at barriers).
+inline int thread_count(const std::string& option, const std::string& text) {
+  const std::uint64_t n = whole_number(option, text);
+  if (n < 1 || n > 1024) throw tilth::Error(fmt::format("{} must be 1 .. 1024, got {}", option, text));
+  return static_cast<int>(n);
+}
+
+// `text` as a double-quoted YAML scalar (a newline becomes a space): names and notes may hold
+// ':', '#', ',' or quotes.
+inline std::string yaml_quoted(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c == '\n' ? ' ' : c;
+  }
+  return out + "\"";
+}
+
 }  // namespace tilth::cli

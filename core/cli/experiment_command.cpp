@@ -56,15 +56,6 @@ double positive_number(const std::string& option, const std::string& text) {
   return value;
 }
 
-std::string yaml_quoted(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c == '\n' ? ' ' : c;
-  }
-  return out + "\"";
-}
-
 void print_observables(const ex::ObservableRecord& record) {
   for (const auto& o : record.observables) {
     const std::string sd = std::isfinite(o.estimate.sd) ? fmt::format(" +- {:.4g}", o.estimate.sd) : "";
@@ -128,9 +119,7 @@ int experiment_command(const std::vector<std::string>& args) {
         start = comma + 1;
       }
     } else if (arg == "--threads") {
-      const std::uint64_t n = whole_number(arg, value());
-      if (n < 1 || n > 1024) throw tilth::Error(fmt::format("--threads must be 1 .. 1024, got {}", n));
-      options.threads = static_cast<int>(n);
+      options.threads = tilth::cli::thread_count(arg, value());
     } else if (arg == "--frames") options.frame_interval = positive_number(arg, value());
     else if (arg == "--out") out = value();
     else if (arg == "--quiet") options.progress = false;
@@ -184,9 +173,9 @@ int experiment_command(const std::vector<std::string>& args) {
       run << fmt::format("    stop_reason: {}\n    simulated_time_s: {:.9g}\n    steps: {}\n    time_step_s: {:.9g}\n    particles: {}\n",
                          rd->stop_reason, rd->simulated_time, rd->steps, rd->time_step, rd->particles);
     run << "    notes:" << (r.notes.empty() ? " []\n" : "\n");
-    for (const auto& note : r.notes) run << "      - " << yaml_quoted(note) << "\n";
+    for (const auto& note : r.notes) run << "      - " << tilth::cli::yaml_quoted(note) << "\n";
     run << "    files:" << (r.files.empty() ? " []\n" : "\n");
-    for (const auto& f : r.files) run << "      - " << yaml_quoted(f.string()) << "\n";
+    for (const auto& f : r.files) run << "      - " << tilth::cli::yaml_quoted(f.string()) << "\n";
   }
   run.close();
   if (!run) throw tilth::Error(fmt::format("writing {} failed", (out / "run.yaml").string()));

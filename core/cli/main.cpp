@@ -49,7 +49,7 @@ int run_command(const std::vector<std::string>& args) {
     };
     if (arg == "--out") out = value();
     else if (arg == "--set") options.set.push_back(value());
-    else if (arg == "--threads") options.threads = static_cast<int>(tilth::cli::whole_number(arg, value()));
+    else if (arg == "--threads") options.threads = tilth::cli::thread_count(arg, value());
     else if (arg == "--seed") options.seed = tilth::cli::whole_number(arg, value());
     else if (!arg.empty() && arg[0] == '-') return usage_error(fmt::format("unknown option '{}'", arg));
     else if (scene_file.empty()) scene_file = arg;
@@ -57,7 +57,6 @@ int run_command(const std::vector<std::string>& args) {
   }
   if (scene_file.empty()) return usage_error("run needs a scene file");
   if (out.empty()) return usage_error("run needs --out DIR");
-  if (options.threads && *options.threads < 1) return usage_error("--threads must be at least 1");
 
   tilth::Scene scene = tilth::load_scene(scene_file, options);
   auto& simulation = *scene.simulation;
@@ -69,12 +68,13 @@ int run_command(const std::vector<std::string>& args) {
       "# tilth run summary\nscene: {}\nseed: {}\nthreads: {}\nstop_reason: {}\nsteps: {}\ntime_step_s: {:.9g}\nsimulated_time_s: {:.9g}\n"
       "wall_time_s: {:.6g}\nparticle_steps_per_second: {:.6g}\nparticles: {}\ncontacts: {}\nmean_coordination: {:.6g}\n"
       "final_kinetic_energy_J: {:.9g}\nmax_speed_m_s: {:.9g}\nneighbour_rebuilds: {}\n",
-      fs::absolute(scene_file).string(), scene.seed, simulation.settings().threads, result.stop_reason, result.steps, simulation.time_step(), result.simulated_time,
+      tilth::cli::yaml_quoted(fs::absolute(scene_file).string()), scene.seed, simulation.settings().threads, result.stop_reason, result.steps, simulation.time_step(), result.simulated_time,
       result.wall_seconds, result.particle_steps_per_second, particles.size(), simulation.contact_count(), simulation.mean_coordination(),
       particles.kinetic_energy(), particles.max_speed(), simulation.neighbour_rebuilds());
   summary += "geometry:\n";
   for (const auto& body : simulation.geometry())
-    summary += fmt::format("  - {{name: {}, force_N: [{:.9g}, {:.9g}, {:.9g}]}}\n", body.name, body.force.x(), body.force.y(), body.force.z());
+    summary += fmt::format("  - {{name: {}, force_N: [{:.9g}, {:.9g}, {:.9g}]}}\n", tilth::cli::yaml_quoted(body.name), body.force.x(),
+                           body.force.y(), body.force.z());
   tilth::write_atomically(out / "summary.yaml", summary);
   fmt::print(stderr, "tilth: {} steps, {:.4f} s simulated in {:.2f} s wall ({:.3g} particle-steps/s); stopped by {}; wrote {}\n",
              result.steps, result.simulated_time, result.wall_seconds, result.particle_steps_per_second, result.stop_reason, out.string());

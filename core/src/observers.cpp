@@ -139,11 +139,23 @@ void GeometryForceWriter::on_start(const Simulation& simulation) {
   next_time_ = simulation.time();
 }
 
+namespace {
+
+// A CSV field (RFC 4180): quoted where it holds a comma, a quote or a line break.
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+}  // namespace
+
 void GeometryForceWriter::on_step(const Simulation& simulation) {
   if (simulation.time() + 0.5 * simulation.time_step() < next_time_) return;
   next_time_ += interval_;
   for (const auto& body : simulation.geometry())
-    out_ << fmt::format("{:.9g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", simulation.time(), body.name,
+    out_ << fmt::format("{:.9g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", simulation.time(), csv_field(body.name),
                         body.force.x(), body.force.y(), body.force.z(), body.torque.x(), body.torque.y(), body.torque.z(),
                         body.position.x(), body.position.y(), body.position.z());
   out_.flush();

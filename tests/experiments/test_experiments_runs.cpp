@@ -2,6 +2,7 @@
 // The three virtual experiments run end to end at small sizes and give physical observables;
 // the same seed gives the same observables; the command line writes the observable file.
 #include <doctest/doctest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -184,6 +185,23 @@ TEST_SUITE("experiments") {
     CHECK(back.records.at(0).find("sliding_angle")->estimate.lower_bound);
   }
 
+  TEST_CASE("slope-friction: a lump gone before the tilt is an error, not the plate's limit") {
+    // At 30 deg the 30 frictional spheres slide off while settling: nothing is left to measure.
+    CHECK_THROWS_WITH_AS(ex::run_experiment("slope-friction",
+                                            ex::ParameterSet().set("lump_particles", 30.0).set("initial_angle", 30.0).set("tilt_rate", 20.0),
+                                            1, quiet()),
+                         doctest::Contains("no lump is left on the plate after settling at initial_angle = 30 deg"), tilth::Error);
+  }
+
+  TEST_CASE("rod-drop: a rod still moving at max_drop_time gives its depth as a lower bound") {
+    const auto result = ex::run_experiment(
+        "rod-drop", ex::ParameterSet().set("scale", 0.05).set("surface_radius", 0.005).set("max_drop_time", 0.001), 1, quiet());
+    const auto* depth = result.record.find("insertion_depth");
+    REQUIRE(depth != nullptr);
+    CHECK(depth->estimate.lower_bound);
+    CHECK(result.record.find("time_to_rest") == nullptr);
+  }
+
   TEST_CASE("bad parameters fail before anything runs") {
     CHECK_THROWS_WITH_AS(ex::run_experiment("repose-funnel", ex::ParameterSet().set("surface_energi", 0.4), 1, quiet()),
                          doctest::Contains("did you mean 'surface_energy'"), ex::ParameterError);
@@ -217,5 +235,36 @@ TEST_SUITE("experiments") {
     CHECK(read_text(log).find("valid: 0 < container_diameter <= 2 m") != std::string::npos);
     CHECK(run("rod-drop --help") == 0);
     CHECK(read_text(log).find("drop_height") != std::string::npos);
+    CHECK(run("rod-drop --threads 4294967297 --out " + out.string()) != 0);  // not wrapped to 1
+    CHECK(read_text(log).find("--threads must be 1 .. 1024") != std::string::npos);
+  }
+
+  TEST_CASE("tilth run quotes names in summary.yaml and geometry_forces.csv") {
+    const auto tilth_cli = std::filesystem::path(TILTH_TEST_BINARY_DIR).parent_path() / "bin" / "tilth";
+    const auto dir = std::filesystem::path(TILTH_TEST_BINARY_DIR) / "run_names";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const auto scene = dir / "names.yaml";
+    std::ofstream(scene) << R"(seed: 1
+simulation: {gravity: [0, 0, -9.81], rayleigh_fraction: 0.05}
+stop: {end_time: 0.002}
+materials:
+  soil: {density: 2610, shear_modulus: 1.0e8, poisson_ratio: 0.3}
+interactions:
+  - {materials: [soil, soil], model: hertz_mindlin, parameters: {restitution: 0.5, friction: 0.5}}
+geometry:
+  - {name: "floor, left: #1", kind: plane, material: soil}
+particles:
+  - {material: soil, count: 2, rate: 0, radius: 2.0e-3, region: {box: {min: [-0.02, -0.02, 0.01], max: [0.02, 0.02, 0.05]}}}
+output: {progress: false, geometry_force_interval: 0.001}
+)";
+    const std::string log = (dir / "log").string();
+    REQUIRE(std::system((tilth_cli.string() + " run " + scene.string() + " --out " + (dir / "out").string() + " > " + log + " 2>&1").c_str()) == 0);
+    const YAML::Node summary = YAML::LoadFile((dir / "out" / "summary.yaml").string());
+    CHECK(summary["geometry"][0]["name"].as<std::string>() == "floor, left: #1");
+    CHECK(summary["scene"].as<std::string>() == std::filesystem::absolute(scene).string());
+    const std::string forces = read_text(dir / "out" / "geometry_forces.csv");
+    CHECK(forces.find(",\"floor, left: #1\",") != std::string::npos);
+    CHECK(std::system((tilth_cli.string() + " run " + scene.string() + " --threads 0 --out " + (dir / "o2").string() + " > " + log + " 2>&1").c_str()) != 0);
   }
 }

@@ -390,9 +390,14 @@ ExperimentResult run_rod(const ResolvedParameters& p, std::uint64_t seed, const 
   const GeometryBody& body = sim.geometry()[rod_id];
   auto& observables = result.record.observables;
   observables.push_back(single("insertion_depth", surface_height - tip_of(body).z(), "m"));
+  // Still moving at the limit: the rod would have gone deeper, so the depth is a lower bound.
+  if (stop_reason != "at_rest") observables.back().estimate.lower_bound = true;
   if (std::isfinite(peak)) observables.push_back(single("peak_deceleration", peak, "m/s^2"));
   if (stop_reason == "at_rest") observables.push_back(single("time_to_rest", quiet_since - impact_time, "s"));
-  else result.notes.push_back(fmt::format("the rod was still moving ({:.3g} m/s) at max_drop_time; no time_to_rest", body.velocity.norm()));
+  else
+    result.notes.push_back(fmt::format("the rod was still moving ({:.3g} m/s) at max_drop_time: insertion_depth is a lower bound, and "
+                                       "there is no time_to_rest",
+                                       body.velocity.norm()));
   observables.push_back(single("impact_speed", impact_speed, "m/s"));
   observables.push_back(Observable{"bed_surface_height", surface.height, "m"});
   if (std::isfinite(packing.value)) observables.push_back(Observable{"bed_packing_fraction", packing, "1"});

@@ -280,6 +280,11 @@ ExperimentResult run_slope(const ResolvedParameters& p, std::uint64_t seed, cons
     result.notes.push_back(fmt::format("the lump was not at rest after max_settle_time = {} s in some settling phase (fastest sphere now {:.3g} m/s)",
                                        settle_limit, sim.particles().max_speed()));
   const Lump settled = lump_of(sim.particles());
+  // No lump left to tilt: a measurement of nothing would read as the plate's limit.
+  if (settled.members == 0)
+    throw Error(fmt::format("slope-friction: no lump is left on the plate after settling at initial_angle = {} deg (it slid off or fell "
+                            "apart): start lower (initial_angle)",
+                            p.number("initial_angle")));
   if (settled.members < count / 2)
     result.notes.push_back(fmt::format("the settled lump holds only {} of {} spheres", settled.members, count));
   std::unordered_set<ParticleId> core;
@@ -315,6 +320,10 @@ ExperimentResult run_slope(const ResolvedParameters& p, std::uint64_t seed, cons
     const Vec3 normal = body.direction_to_world(Vec3::UnitZ());
     const double angle = std::acos(std::clamp(normal.z(), -1.0, 1.0)) / degree;
     const Lump lump = lump_of(sim.particles(), &core);
+    if (lump.members == 0)
+      throw Error(fmt::format("slope-friction: the lump's spheres all left it at {:.4g} deg before its sliding was seen (check_interval "
+                              "{} s too long for tilt_rate?)",
+                              angle, p.number("check_interval")));
     const Vec3 downslope = body.direction_to_world(-Vec3::UnitY());
     const double speed = (lump.velocity - body.surface_velocity(lump.centre)).dot(downslope);
     if (trace.is_open()) {
