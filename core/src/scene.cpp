@@ -192,6 +192,33 @@ class Reader {
 
 // Applies one `a.b.0.c=value` override to the tree; returns the key path it set, as the readers
 // spell it (`a.b[0].c`).
+// The places (key paths) of the tree under `node` that hold `target` itself: more than one
+// where a YAML alias (*name) shares the node.
+void places_of(const YAML::Node& node, const YAML::Node& target, const std::string& path, std::vector<std::string>& places) {
+  if (node.is(target)) {
+    places.push_back(path);
+    return;
+  }
+  if (node.IsMap()) {
+    for (const auto& entry : node) {
+      const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : "?";
+      places_of(entry.second, target, path.empty() ? key : path + "." + key, places);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t k = 0; k < node.size(); ++k) places_of(node[k], target, fmt::format("{}[{}]", path, k), places);
+  }
+}
+
+// An override below a node that an alias shares would change every place that holds it.
+void require_unshared(const YAML::Node& root, const YAML::Node& node, const std::string& assignment) {
+  std::vector<std::string> places;
+  places_of(root, node, "", places);
+  if (places.size() > 1)
+    throw SceneError(fmt::format("--set '{}': {} is one YAML node shared by an alias with {}; the override would change them all: "
+                                 "write it out in full where it should differ",
+                                 assignment, places.front(), fmt::join(places.begin() + 1, places.end(), ", ")));
+}
+
 std::string apply_override(YAML::Node root, const std::string& assignment) {
   const auto equals = assignment.find('=');
   if (equals == std::string::npos || equals == 0)
@@ -224,6 +251,7 @@ std::string apply_override(YAML::Node root, const std::string& assignment) {
         return set_path;
       }
       node.reset(node[index]);
+      require_unshared(root, node, assignment);
     } else {
       if (!node.IsMap() && !node.IsNull() && node.IsDefined())
         throw SceneError(fmt::format("--set '{}': '{}' is not a mapping", assignment, fmt::join(keys.begin(), keys.begin() + static_cast<long>(k), ".")));
@@ -235,6 +263,7 @@ std::string apply_override(YAML::Node root, const std::string& assignment) {
       YAML::Node next = node[keys[k]];
       if (!next) throw SceneError(fmt::format("--set '{}': the scene has no key '{}'", assignment, fmt::join(keys.begin(), keys.begin() + static_cast<long>(k) + 1, ".")));
       node.reset(next);
+      require_unshared(root, node, assignment);
     }
   }
   return set_path;

@@ -154,6 +154,13 @@ TEST_SUITE("scene") {
     CHECK(scene_error(valid_scene, wrong).find("the scene has no key 'materials.clay'") != std::string::npos);
     wrong.set = {"materials.soil.poisson_ratio=0.6"};
     CHECK(scene_error(valid_scene, wrong).find("materials.soil.poisson_ratio") != std::string::npos);
+    // Under a YAML alias one node stands in two places: overriding it in one would change both.
+    const std::string aliased = replaced(replaced(valid_scene, "  soil: {density: 2610", "  soil: &soil {density: 2610"),
+                                         "  steel: {density: 7865, shear_modulus: 7.9e10, poisson_ratio: 0.3}", "  steel: *soil");
+    wrong.set = {"materials.steel.density=7865"};
+    CHECK(scene_error(aliased, wrong).find("materials.soil is one YAML node shared by an alias with materials.steel") != std::string::npos);
+    wrong.set = {"stop.end_time=0.02"};  // elsewhere the alias does not matter
+    CHECK(scene_error(aliased, wrong).empty());
   }
 
   TEST_CASE("errors in --set values name the override, not a file position") {
