@@ -61,7 +61,25 @@ int run_command(const std::vector<std::string>& args) {
   tilth::Scene scene = tilth::load_scene(scene_file, options);
   auto& simulation = *scene.simulation;
   tilth::attach_outputs(scene, out);
+  simulation.initialise();
+  std::vector<std::string> warnings;
+  if (simulation.settings().time_step && simulation.time_step() > simulation.smallest_rayleigh_time())
+    warnings.push_back(fmt::format("the fixed time_step {:.4g} s is longer than the Rayleigh time {:.4g} s of the smallest sphere: an "
+                                   "explicit DEM step that long is unstable (energy grows, spheres pass through walls); use "
+                                   "rayleigh_fraction, or a step of about {:.3g} s",
+                                   simulation.time_step(), simulation.smallest_rayleigh_time(),
+                                   0.19 * simulation.smallest_rayleigh_time()));
+  for (const auto& warning : warnings) fmt::print(stderr, "tilth: warning: {}\n", warning);
+  const std::size_t before_run = warnings.size();
   const tilth::RunResult result = simulation.run(scene.stop);
+  // What a user would otherwise find only by reading the numbers.
+  if (simulation.particles().empty())
+    warnings.push_back("the run ended with no particles: none were created, or all left the domain (check the insertion regions, "
+                       "the domain and the time step)");
+  if (!simulation.sources_finished())
+    warnings.push_back("a particle source had not created all its particles when the run stopped (its region full, or the run "
+                       "shorter than the insertion): the particle count is short of the scene's");
+  for (std::size_t k = before_run; k < warnings.size(); ++k) fmt::print(stderr, "tilth: warning: {}\n", warnings[k]);
 
   const auto& particles = simulation.particles();
   std::string summary = fmt::format(
@@ -71,6 +89,10 @@ int run_command(const std::vector<std::string>& args) {
       tilth::cli::yaml_quoted(fs::absolute(scene_file).string()), scene.seed, simulation.settings().threads, result.stop_reason, result.steps, simulation.time_step(), result.simulated_time,
       result.wall_seconds, result.particle_steps_per_second, particles.size(), simulation.contact_count(), simulation.mean_coordination(),
       particles.kinetic_energy(), particles.max_speed(), simulation.neighbour_rebuilds());
+  if (!warnings.empty()) {
+    summary += "warnings:\n";
+    for (const auto& warning : warnings) summary += fmt::format("  - {}\n", tilth::cli::yaml_quoted(warning));
+  }
   summary += "geometry:\n";
   for (const auto& body : simulation.geometry())
     summary += fmt::format("  - {{name: {}, force_N: [{:.9g}, {:.9g}, {:.9g}]}}\n", tilth::cli::yaml_quoted(body.name), body.force.x(),

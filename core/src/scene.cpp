@@ -374,8 +374,18 @@ Scene read_scene(YAML::Node root, const std::string& name, const fs::path& base,
 
   if (auto section = top.optional("simulation")) {
     if (auto gravity = section->optional("gravity")) settings.gravity = gravity->as_vec3();
-    if (auto step = section->optional("time_step")) settings.time_step = step->as_positive();
-    if (auto fraction = section->optional("rayleigh_fraction")) settings.rayleigh_fraction = fraction->as_number(1e-6, 1.0, "in (0, 1]");
+    // A fixed step replaces the Rayleigh fraction: given both, one would be ignored. A --set of
+    // one replaces the file's other; both in the file (or both set) is refused.
+    auto step = section->optional("time_step");
+    auto fraction = section->optional("rayleigh_fraction");
+    if (step && fraction) {
+      const bool step_set = origin->override_for("simulation.time_step") != nullptr;
+      if (step_set == (origin->override_for("simulation.rayleigh_fraction") != nullptr))
+        fraction->fail("give time_step or rayleigh_fraction, not both (a fixed time_step ignores the fraction)");
+      (step_set ? fraction : step).reset();
+    }
+    if (step) settings.time_step = step->as_positive();
+    if (fraction) settings.rayleigh_fraction = fraction->as_number(1e-6, 1.0, "in (0, 1]");
     if (auto skin = section->optional("skin")) settings.skin = skin->as_positive();
     if (auto sort = section->optional("sort_particles")) settings.sort_particles = sort->as_bool();
     if (auto domain = section->optional("domain")) {

@@ -573,6 +573,13 @@ void Simulation::require_can_join(MaterialId material, double smallest_radius, c
   impl_->step_radius[material] = smallest_radius;  // the step holds for it (a fixed step that short)
 }
 
+double Simulation::smallest_rayleigh_time() const {
+  double smallest = std::numeric_limits<double>::infinity();
+  for (std::size_t m = 0; m < impl_->step_radius.size(); ++m)
+    if (impl_->stepped(m)) smallest = std::min(smallest, rayleigh_time(materials_[m], impl_->step_radius[m]));
+  return smallest;
+}
+
 double Simulation::time_step_needed(MaterialId material, double radius) const {
   // As initialise() sizes the step: the Rayleigh fraction (unless the step is fixed), and no
   // longer than any model of the material allows.

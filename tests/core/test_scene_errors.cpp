@@ -161,6 +161,14 @@ TEST_SUITE("scene") {
     CHECK(scene_error(aliased, wrong).find("materials.soil is one YAML node shared by an alias with materials.steel") != std::string::npos);
     wrong.set = {"stop.end_time=0.02"};  // elsewhere the alias does not matter
     CHECK(scene_error(aliased, wrong).empty());
+    // A fixed step and a Rayleigh fraction exclude each other; a --set of one replaces the file's other.
+    const std::string both = replaced(valid_scene, "  rayleigh_fraction: 0.19", "  rayleigh_fraction: 0.19\n  time_step: 1e-6");
+    CHECK(scene_error(both).find("give time_step or rayleigh_fraction, not both") != std::string::npos);
+    tilth::SceneOptions fixed;
+    fixed.set = {"simulation.time_step=2e-6"};
+    fixed.plugins = tilth::testing::build_tree_plugins();
+    auto fixed_scene = tilth::load_scene_text(valid_scene, "good.yaml", TILTH_TEST_BINARY_DIR, fixed);
+    CHECK(fixed_scene.simulation->settings().time_step == 2e-6);
   }
 
   TEST_CASE("errors in --set values name the override, not a file position") {

@@ -239,7 +239,7 @@ TEST_SUITE("experiments") {
     CHECK(read_text(log).find("--threads must be 1 .. 1024") != std::string::npos);
   }
 
-  TEST_CASE("tilth run quotes names in summary.yaml and geometry_forces.csv") {
+  TEST_CASE("tilth run: names quoted in summary.yaml and geometry_forces.csv, an unstable fixed step warned") {
     const auto tilth_cli = std::filesystem::path(TILTH_TEST_BINARY_DIR).parent_path() / "bin" / "tilth";
     const auto dir = std::filesystem::path(TILTH_TEST_BINARY_DIR) / "run_names";
     std::filesystem::remove_all(dir);
@@ -266,5 +266,14 @@ output: {progress: false, geometry_force_interval: 0.001}
     const std::string forces = read_text(dir / "out" / "geometry_forces.csv");
     CHECK(forces.find(",\"floor, left: #1\",") != std::string::npos);
     CHECK(std::system((tilth_cli.string() + " run " + scene.string() + " --threads 0 --out " + (dir / "o2").string() + " > " + log + " 2>&1").c_str()) != 0);
+    CHECK_FALSE(summary["warnings"]);  // a sound run has none
+    // A fixed step beyond the Rayleigh time is run, but said: on stderr and in summary.yaml.
+    REQUIRE(std::system((tilth_cli.string() + " run " + scene.string() + " --set simulation.time_step=1e-3 --out " + (dir / "o3").string() +
+                         " > " + log + " 2>&1")
+                            .c_str()) == 0);
+    CHECK(read_text(log).find("tilth: warning: the fixed time_step 0.001 s is longer than the Rayleigh time") != std::string::npos);
+    const YAML::Node unstable = YAML::LoadFile((dir / "o3" / "summary.yaml").string());
+    REQUIRE(unstable["warnings"].IsSequence());
+    CHECK(unstable["warnings"][0].as<std::string>().find("unstable") != std::string::npos);
   }
 }

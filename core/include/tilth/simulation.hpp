@@ -115,6 +115,9 @@ class Simulation {
   // the step: the Rayleigh fraction (unless time_step is fixed) and each model's critical step.
   // A particle added after set-up joins where time_step() is no longer than this.
   [[nodiscard]] double time_step_needed(MaterialId material, double radius) const;
+  // The Rayleigh time (s) of the smallest sphere set up for (after initialise()): a fixed
+  // time_step above it is beyond explicit DEM's stability, and callers should say so.
+  [[nodiscard]] double smallest_rayleigh_time() const;
   [[nodiscard]] std::size_t contact_count() const;       // particle pairs exerting a force now
   [[nodiscard]] std::size_t wall_contact_count() const;  // particle-geometry contacts now
   [[nodiscard]] double mean_coordination() const;        // 2 contacts / particles
