@@ -185,6 +185,14 @@ TEST_SUITE("experiments") {
     CHECK(back.records.at(0).find("sliding_angle")->estimate.lower_bound);
   }
 
+  TEST_CASE("repose-funnel: a fit window a grain or two high is said to make the angle unreliable") {
+    const auto result = ex::run_experiment(
+        "repose-funnel", ex::ParameterSet().set("particles", 150.0).set("particle_radius", 0.0025).set("outlet_height", 0.035), 1, quiet());
+    const bool noted = std::any_of(result.notes.begin(), result.notes.end(),
+                                   [](const std::string& n) { return n.find("mean grain diameters: the repose angle") != std::string::npos; });
+    CHECK(noted);
+  }
+
   TEST_CASE("slope-friction: a lump gone before the tilt is an error, not the plate's limit") {
     // At 30 deg the 30 frictional spheres slide off while settling: nothing is left to measure.
     CHECK_THROWS_WITH_AS(ex::run_experiment("slope-friction",

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <numbers>
 
 #include "tilth/experiments/base_roughness.hpp"
@@ -300,6 +301,13 @@ ExperimentResult run_funnel(const ResolvedParameters& p, std::uint64_t seed, con
   else result.notes.push_back("the funnel never emptied: no discharge_time");
   if (pile.profile.left && pile.profile.right && std::fabs(pile.asymmetry.value) > 5.0)
     result.notes.push_back(fmt::format("left and right flanks differ by {:.1f} deg", pile.asymmetry.value));
+  // A window a few grains high holds a step or two of the flank, not a slope (up to a 90 deg "angle").
+  const double grain = 2.0 * std::accumulate(radii.begin(), radii.end(), 0.0) / static_cast<double>(radii.size());
+  if (const double span = pile.profile.window_high - pile.profile.window_low; span < 2.0 * grain)
+    result.notes.push_back(fmt::format("the flank fit window ({:.4g}..{:.4g} m) spans only {:.2g} mean grain diameters: the repose angle "
+                                       "rests on a row or two of grains and is unreliable; pour more or smaller spheres, or lower "
+                                       "toe_exclusion_height",
+                                       pile.profile.window_low, pile.profile.window_high, span / grain));
 
   if (options.output_directory) {
     const auto silhouette_file = *options.output_directory / "silhouette.png";
