@@ -161,20 +161,22 @@ constexpr auto absent_slot = std::numeric_limits<std::uint32_t>::max();
 // blown-up particle is seen at the rebuild check.
 inline double larger_or_nan(double worst, double x) { return x > worst || std::isnan(x) ? x : worst; }
 
-// Throws if a particle's position or velocity is not finite: a run that has blown up (most
+// Throws if particle k's position or velocity is not finite: a run that has blown up (most
 // often a time step too large for its stiffest contact) must stop, not go on with NaN.
+void require_finite_particle(const ParticleStore& p, std::size_t k, std::uint64_t step, double time, double time_step) {
+  const char* what = !p.position[k].allFinite()           ? "position"
+                     : !p.velocity[k].allFinite()         ? "velocity"
+                     : !p.angular_velocity[k].allFinite() ? "angular velocity"
+                                                          : nullptr;
+  if (what == nullptr) return;
+  const Vec3& value = what[0] == 'p' ? p.position[k] : what[0] == 'v' ? p.velocity[k] : p.angular_velocity[k];
+  throw Error(fmt::format("particle {} has a non-finite {} ({}, {}, {}) at step {} (t = {} s): the run has blown up; "
+                          "try a smaller time step (now {} s)",
+                          p.id[k], what, value.x(), value.y(), value.z(), step, time, time_step));
+}
+
 void require_finite_state(const ParticleStore& p, std::uint64_t step, double time, double time_step) {
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    const char* what = !p.position[k].allFinite()           ? "position"
-                       : !p.velocity[k].allFinite()         ? "velocity"
-                       : !p.angular_velocity[k].allFinite() ? "angular velocity"
-                                                            : nullptr;
-    if (what == nullptr) continue;
-    const Vec3& value = what[0] == 'p' ? p.position[k] : what[0] == 'v' ? p.velocity[k] : p.angular_velocity[k];
-    throw Error(fmt::format("particle {} has a non-finite {} ({}, {}, {}) at step {} (t = {} s): the run has blown up; "
-                            "try a smaller time step (now {} s)",
-                            p.id[k], what, value.x(), value.y(), value.z(), step, time, time_step));
-  }
+  for (std::size_t k = 0; k < p.size(); ++k) require_finite_particle(p, k, step, time, time_step);
 }
 
 // Index of the contact between materials a and b in the per-pair tables of n materials.
@@ -580,16 +582,21 @@ double Simulation::smallest_rayleigh_time() const {
   return smallest;
 }
 
-double Simulation::time_step_needed(MaterialId material, double radius) const {
-  // As initialise() sizes the step: the Rayleigh fraction (unless the step is fixed), and no
-  // longer than any model of the material allows.
+double Simulation::time_step_needed(MaterialId material, double radius) const { return step_limit(material, radius, nullptr); }
+
+double Simulation::step_limit(MaterialId material, double radius, std::string* limiting_model) const {
+  // The Rayleigh fraction (unless the step is fixed), and no longer than any model of the
+  // material allows.
   double needed = settings_.time_step ? std::numeric_limits<double>::infinity()
                                       : settings_.rayleigh_fraction * rayleigh_time(materials_[material], radius);
+  if (limiting_model != nullptr) limiting_model->clear();
   const double mass = materials_[material].density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
   for (std::size_t m = 0; m < materials_.size(); ++m)
     if (const auto& entry = impl_->pair_table[material_pair(material, m, materials_.size())]; entry) {
       const double critical = entry->model->critical_time_step(radius, mass);
-      if (!(critical >= needed)) needed = critical;  // a NaN reaches the caller's test
+      if (critical >= needed || std::isnan(needed)) continue;  // not std::min: a NaN stays, for the caller's test
+      needed = critical;
+      if (limiting_model != nullptr) *limiting_model = entry->model_name;
     }
   return needed;
 }
@@ -602,9 +609,10 @@ std::string Simulation::set_up_for() const {
   return fmt::format("the time step ({} s) was fixed at set-up (initialise() or the first step) for particles of {}", time_step_, materials);
 }
 
-void Simulation::require_set_up_for_particles() const {
+void Simulation::require_set_up_for_particles(bool finite_state) const {
   const ParticleStore& p = particles_;
   for (std::size_t k = 0; k < p.size(); ++k) {
+    if (finite_state) require_finite_particle(p, k, steps_, time_, time_step_);
     const MaterialId material = p.material[k];
     if (material >= materials_.size())
       throw Error(fmt::format("particle {} at t = {} s has material id {}, out of range: changed through particles()", p.id[k], time_,
@@ -708,38 +716,28 @@ void Simulation::initialise() {
     }
   }
 
-  double dt_limit = std::numeric_limits<double>::infinity();
-  const PairInteraction* limiting = nullptr;  // the model whose critical time step is dt_limit
   impl.history_stride = 1;
   impl.update_ranges(max_radius);
   for (auto& entry : impl.pair_table)
     if (entry) impl.history_stride = std::max(impl.history_stride, entry->history_slots);
+  // The step is the caller's fixed one or the shortest any particle material needs at the
+  // smallest radius (time_step_needed's rule, which later particles are held to).
+  if (settings_.time_step && !(*settings_.time_step > 0.0)) throw Error("time_step must be positive");
+  time_step_ = settings_.time_step.value_or(std::numeric_limits<double>::infinity());
+  std::string limiting_model;  // the contact model whose critical time step sets the step, if one does
   for (std::size_t a = 0; a < n; ++a) {
     if (!particle_material[a]) continue;
-    const double mass = materials_[a].density * 4.0 / 3.0 * std::numbers::pi * min_radius * min_radius * min_radius;
-    for (std::size_t b = 0; b < n; ++b)
-      if (auto& entry = impl.pair_table[material_pair(a, b, n)]; entry) {
-        // Not std::min: a NaN from a model must reach the check below.
-        const double critical = entry->model->critical_time_step(min_radius, mass);
-        if (!(critical >= dt_limit)) dt_limit = critical, limiting = &*entry;
-      }
+    std::string model;
+    const double needed = step_limit(a, min_radius, &model);
+    if (needed >= time_step_ || std::isnan(time_step_)) continue;  // a NaN stays, for the test below
+    time_step_ = needed, limiting_model = model;
   }
-  if (settings_.time_step) {
-    if (!(*settings_.time_step > 0.0)) throw Error("time_step must be positive");
-    time_step_ = *settings_.time_step;
-  } else {
-    double rayleigh = std::numeric_limits<double>::infinity();
-    for (std::size_t a = 0; a < n; ++a)
-      if (particle_material[a]) rayleigh = std::min(rayleigh, rayleigh_time(materials_[a], min_radius));
-    time_step_ = settings_.rayleigh_fraction * rayleigh;
-  }
-  time_step_ = std::min(time_step_, dt_limit);
   // A step of 0 or NaN would never reach an end time; one from a model is checked here.
-  if (limiting != nullptr && !(dt_limit > 0.0 && dt_limit < std::numeric_limits<double>::infinity()))
-    throw Error(fmt::format("contact model '{}' gives a critical time step of {} s; it must be positive and finite",
-                            limiting->model_name, dt_limit));
-  if (!(time_step_ > 0.0 && time_step_ < std::numeric_limits<double>::infinity()))
-    throw Error(fmt::format("the time step is {} s; it must be positive and finite", time_step_));
+  const bool usable = time_step_ > 0.0 && time_step_ < std::numeric_limits<double>::infinity();
+  if (!usable && !limiting_model.empty())
+    throw Error(fmt::format("contact model '{}' gives a critical time step of {} s; it must be positive and finite", limiting_model,
+                            time_step_));
+  if (!usable) throw Error(fmt::format("the time step is {} s; it must be positive and finite", time_step_));
   impl.skin = settings_.skin > 0.0 ? settings_.skin : 0.2 * min_radius;
   impl.threads = std::max(1, settings_.threads);
   impl.pair_batches.assign(static_cast<std::size_t>(impl.threads), std::vector<Batch>(impl.pair_table.size()));
@@ -807,7 +805,7 @@ void Simulation::step(std::uint64_t count) {
 void Simulation::advance(std::uint64_t steps, double* particle_steps) {
   if (steps == 0) return;
   // What the caller changed through particles() and geometry() since the last step.
-  require_set_up_for_particles();
+  require_set_up_for_particles(false);
   require_set_up_for_bodies();
   auto& impl = *impl_;
   auto& p = particles_;
@@ -897,8 +895,10 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
   // blocks taken in turn) fills the new list's rows; finish_rebuild (the stepping thread) joins
   // them and carries the contacts over.
   auto begin_rebuild = [&] {
-    // Before anything changes: radii or materials changed through particles() by an observer.
-    require_set_up_for_particles();
+    // Before anything changes: radii or materials changed through particles() by an observer,
+    // and a particle blown to infinity or NaN, which would be binned out of any grid (or dropped
+    // as out of the domain): stop the run instead.
+    require_set_up_for_particles(true);
     // The old list, to carry its contacts' history into the new one by the particles' ids.
     // Only the rows move: the grid keeps its arrays for the new binning.
     std::swap(impl.old_row_start, impl.neighbours.row_start);
@@ -906,9 +906,6 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
     std::swap(impl.old_history, impl.pair_history);
     std::swap(impl.old_active, impl.pair_active);
 
-    // A particle blown to infinity or NaN would be binned out of any grid (or dropped as out of
-    // the domain): stop the run instead.
-    require_finite_state(p, steps_, time_, dt);
     // Remove particles that left the domain.
     if (settings_.domain) {
       const auto& [lower, upper] = *settings_.domain;

@@ -10,6 +10,7 @@
 
 #include "support/contact_probe.hpp"
 #include "tilth/error.hpp"
+#include "tilth/simulation.hpp"
 
 namespace fs = std::filesystem;
 
@@ -198,5 +199,36 @@ TEST_SUITE("plugins") {
     // The library is still loaded: calling into the model works.
     CHECK(model->history_slots() == 3);
     model.reset();
+  }
+
+  TEST_CASE("a model's critical time step sizes the step, and one that is not positive is refused naming the model") {
+    // One 1 mm sphere of the seed soil, its only contact model reporting `critical_step` (s).
+    auto set_up = [](double critical_step) {
+      auto host = std::make_shared<tilth::PluginHost>();
+      host->load(broken / "fixed_critical_step.so");
+      auto sim = std::make_unique<tilth::Simulation>(host);
+      const tilth::MaterialId soil = sim->add_material({"soil", 2610.0, 1.15e7, 0.41});
+      tilth::Parameters parameters;
+      parameters.set("critical_step", critical_step);
+      sim->set_interaction(soil, soil, "fixed_critical_step", parameters);
+      sim->add_particle(tilth::Vec3::Zero(), 1e-3, soil);
+      return sim;
+    };
+    const double rayleigh_step = [&] {
+      auto sim = set_up(1.0);  // longer than the Rayleigh fraction's step: that one holds
+      sim->initialise();
+      return sim->time_step();
+    }();
+    CHECK(rayleigh_step < 1e-4);
+    auto limited = set_up(0.25 * rayleigh_step);
+    limited->initialise();
+    CHECK(limited->time_step() == 0.25 * rayleigh_step);
+    CHECK(limited->time_step_needed(0, 2e-3) == 0.25 * rayleigh_step);  // the model's step, whatever the radius
+    for (const double bad : {0.0, -1e-6}) {
+      CAPTURE(bad);
+      auto refused = set_up(bad);
+      const std::string expected = fmt::format("contact model 'fixed_critical_step' gives a critical time step of {} s", bad);
+      CHECK_THROWS_WITH_AS(refused->initialise(), doctest::Contains(expected.c_str()), tilth::Error);
+    }
   }
 }

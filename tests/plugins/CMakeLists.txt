@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-# Deliberately broken or conflicting plugins, for the plugin-loading error tests. They are
+# Deliberately broken or conflicting plugins, for the plugin-loading error tests, and one model
+# that reports any critical time step it is given. They are
 # built into their own folder, never into the plugin folder the core searches.
 set(broken_dir ${CMAKE_CURRENT_BINARY_DIR}/broken)
 function(tilth_test_plugin name)
@@ -13,6 +14,7 @@ tilth_test_plugin(no_descriptor no_descriptor.cpp)
 tilth_test_plugin(duplicate_model duplicate_model.cpp)
 tilth_test_plugin(failing_registration failing_registration.cpp)
 tilth_test_plugin(ignored_clash duplicate_model.cpp)
+tilth_test_plugin(fixed_critical_step fixed_critical_step.cpp)
 target_compile_definitions(ignored_clash PRIVATE TILTH_IGNORE_REFUSAL)
-add_custom_target(tilth_test_plugins DEPENDS wrong_abi wrong_toolchain no_descriptor duplicate_model failing_registration ignored_clash)
+add_custom_target(tilth_test_plugins DEPENDS wrong_abi wrong_toolchain no_descriptor duplicate_model failing_registration ignored_clash fixed_critical_step)
 set(TILTH_TEST_BROKEN_PLUGIN_DIR ${broken_dir} PARENT_SCOPE)

@@ -62,10 +62,6 @@ std::pair<double, double> window_of(const ProfileOptions& o, double pile_height,
   return *window;
 }
 
-double mean_radius(std::span<const double> radii) {
-  return std::accumulate(radii.begin(), radii.end(), 0.0) / static_cast<double>(radii.size());
-}
-
 void check_particles(std::span<const Vec3> centres, std::span<const double> radii, const char* what) {
   if (centres.empty()) {
     throw Error(fmt::format("{}: there are no particles (empty pile)", what));
@@ -703,6 +699,10 @@ std::vector<ObservableSpec> PileMeasurement::observable_specs() {
   std::vector<ObservableSpec> specs;
   for (const auto& entry : pile_observables) specs.push_back({entry.name, entry.unit});
   return specs;
+}
+
+double mean_radius(std::span<const double> radii) {
+  return std::accumulate(radii.begin(), radii.end(), 0.0) / static_cast<double>(radii.size());
 }
 
 std::optional<std::pair<double, double>> fit_window_heights(double window_low, double window_high, double pile_height,

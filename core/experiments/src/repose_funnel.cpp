@@ -17,7 +17,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <numbers>
 
 #include "tilth/experiments/base_roughness.hpp"
@@ -302,7 +301,7 @@ ExperimentResult run_funnel(const ResolvedParameters& p, std::uint64_t seed, con
   if (pile.profile.left && pile.profile.right && std::fabs(pile.asymmetry.value) > 5.0)
     result.notes.push_back(fmt::format("left and right flanks differ by {:.1f} deg", pile.asymmetry.value));
   // A window a few grains high holds a step or two of the flank, not a slope (up to a 90 deg "angle").
-  const double grain = 2.0 * std::accumulate(radii.begin(), radii.end(), 0.0) / static_cast<double>(radii.size());
+  const double grain = 2.0 * mean_radius(radii);
   if (const double span = pile.profile.window_high - pile.profile.window_low; span < 2.0 * grain)
     result.notes.push_back(fmt::format("the flank fit window ({:.4g}..{:.4g} m) spans only {:.2g} mean grain diameters: the repose angle "
                                        "rests on a row or two of grains and is unreliable; pour more or smaller spheres, or lower "

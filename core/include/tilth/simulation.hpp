@@ -139,11 +139,15 @@ class Simulation {
   void require_can_join(MaterialId material, double smallest_radius, const char* what);
   // "the time step (...) was fixed at set-up for particles of radius R m and more, of materials ...".
   [[nodiscard]] std::string set_up_for() const;
+  // time_step_needed(material, radius); names in *limiting_model (when given) the contact model
+  // whose critical time step sets it, or leaves it empty when the Rayleigh fraction or nothing does.
+  [[nodiscard]] double step_limit(MaterialId material, double radius, std::string* limiting_model) const;
   // Throw when particles() or geometry() were changed into what the run was not set up for: a
   // radius below the one the time step was sized for, a material without its time step or its
   // models, a body without a shape. Checked at the start of each step() or run() call, the
-  // particles again at neighbour-list rebuilds and the bodies after the observers.
-  void require_set_up_for_particles() const;
+  // particles again at neighbour-list rebuilds (with `finite_state`: and that no position or
+  // velocity has blown up, in the same pass) and the bodies after the observers.
+  void require_set_up_for_particles(bool finite_state) const;
   void require_set_up_for_bodies() const;
 
   struct Impl;

@@ -257,6 +257,9 @@ struct SimulatedPileOptions {
                                                                           double pile_height,
                                                                           double toe_exclusion_height);
 
+// The mean of the spheres' radii (m); `radii` must not be empty.
+[[nodiscard]] double mean_radius(std::span<const double> radii);
+
 // Whether a bulk-density core of these fractions lies inside a cone: on a cone the flank at the
 // core's rim stands at (1 - radius fraction) of the height, so the top fraction may not exceed
 // it (with a hair of tolerance for decimal fractions that add up to 1).

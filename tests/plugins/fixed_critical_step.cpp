@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: MIT
+// A contact model whose critical time step is whatever its parameter `critical_step` (s) says,
+// zero and negative included: the host must size the step by it and refuse one that is not
+// positive, naming the model. It exerts no force.
+#include <limits>
+
+#include "tilth/plugin/plugin.hpp"
+
+namespace {
+class FixedCriticalStep final : public tilth::plugin::PairwiseContactModel<FixedCriticalStep> {
+ public:
+  explicit FixedCriticalStep(const tilth::abi::PairSetup& setup) {
+    tilth::plugin::ParameterReader parameters(setup.parameters);
+    critical_step_ = parameters.number("critical_step", -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
+    parameters.finish("critical_step");
+  }
+  [[nodiscard]] double critical_time_step(double /*radius*/, double /*mass*/) const noexcept override { return critical_step_; }
+  void contact(const tilth::plugin::ContactState&, tilth::plugin::ContactResult out, double*) const noexcept {
+    for (int k = 0; k < 3; ++k) out.force[k] = out.torque_i[k] = out.torque_j[k] = 0.0;
+  }
+
+ private:
+  double critical_step_;
+};
+constexpr tilth::plugin::ContactModelFactoryFor<FixedCriticalStep> factory{"fixed_critical_step", "a critical step set by parameter"};
+tilth::abi::Status register_models(tilth::abi::Registry& registry, tilth::abi::MessageBuffer) { return registry.add_contact_model(factory); }
+}  // namespace
+TILTH_PLUGIN("fixed-critical-step", "1.0", register_models)
