@@ -31,6 +31,17 @@ constexpr const char* usage = R"(usage:
   tilth experiment repose-funnel|rod-drop|slope-friction [--set key=value]... [--seed S] --out DIR
 )";
 
+constexpr const char* run_help = R"(usage: tilth run SCENE.yaml --out DIR [--set key.path=value]... [--threads N] [--seed S]
+Runs a scene file (its format: README.md, "Scene format") and writes its outputs and summary.yaml to DIR.
+options:
+  --out DIR             output folder (created; files are replaced atomically)
+  --set key.path=value  override one scene value, e.g. --set materials.soil.density=2000 (repeatable)
+  --threads N           threads of the step (1..1024)
+  --seed S              seed of the scene's random insertion (replaces the scene's `seed`)
+Warnings (an unstable fixed step, an absurd step count, no particles at the end, an unfinished
+source) go to stderr and under `warnings:` in summary.yaml.
+)";
+
 int usage_error(const std::string& message) {
   fmt::print(stderr, "tilth: {}\n{}", message, usage);
   return 2;
@@ -47,6 +58,10 @@ int run_command(const std::vector<std::string>& args) {
       if (k + 1 >= args.size()) throw tilth::Error(fmt::format("{} needs a value", arg));
       return args[++k];
     };
+    if (arg == "--help" || arg == "-h") {
+      fmt::print("{}", run_help);
+      return 0;
+    }
     if (arg == "--out") out = value();
     else if (arg == "--set") options.set.push_back(value());
     else if (arg == "--threads") options.threads = tilth::cli::thread_count(arg, value());
@@ -69,6 +84,16 @@ int run_command(const std::vector<std::string>& args) {
                                    "rayleigh_fraction, or a step of about {:.3g} s",
                                    simulation.time_step(), simulation.smallest_rayleigh_time(),
                                    0.19 * simulation.smallest_rayleigh_time()));
+  // A step count no run finishes is most often a unit slip (density in g/cm^3, a modulus in MPa).
+  constexpr double absurd_steps = 1e9;
+  if (const auto end_time = scene.stop.end_time; end_time) {
+    const double needed = *end_time / simulation.time_step();
+    const bool capped = scene.stop.max_steps && static_cast<double>(*scene.stop.max_steps) <= absurd_steps;
+    if (needed > absurd_steps && !capped)
+      warnings.push_back(fmt::format("the run needs about {:.3g} steps (end_time {:.4g} s / time step {:.4g} s): check the materials' "
+                                     "units (density in kg/m^3, shear modulus in Pa) and the smallest radius",
+                                     needed, *end_time, simulation.time_step()));
+  }
   for (const auto& warning : warnings) fmt::print(stderr, "tilth: warning: {}\n", warning);
   const std::size_t before_run = warnings.size();
   const tilth::RunResult result = simulation.run(scene.stop);
@@ -106,6 +131,11 @@ int run_command(const std::vector<std::string>& args) {
 int plugins_command(const std::vector<std::string>& args) {
   tilth::PluginHost host;
   for (std::size_t k = 0; k < args.size(); ++k) {
+    if (args[k] == "--help" || args[k] == "-h") {
+      fmt::print("usage: tilth plugins [--load FILE]...\nLists the plugin search path and the contact models and geometry kinds found "
+                 "there (and in each FILE).\n");
+      return 0;
+    }
     if (args[k] == "--load" && k + 1 < args.size()) host.load(args[++k]);
     else return usage_error(fmt::format("unexpected argument '{}'", args[k]));
   }

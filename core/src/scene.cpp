@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -176,6 +177,9 @@ class Reader {
     for (const auto& item : node_) {
       if (item.first.IsSequence() || item.first.IsMap()) fail_at(item.first.Mark(), path_, "a key must be plain text, not a list or mapping");
       const auto key = item.first.as<std::string>();
+      // yaml-cpp reads `<<` as a plain key: the keys it should merge would silently be missing.
+      if (key == "<<")
+        fail_at(item.first.Mark(), join(key), "YAML merge keys (<<) are not supported: write the keys out, or use an alias (*name) for the whole mapping");
       const auto [first, inserted] = seen.emplace(key, item.first.Mark());
       if (inserted) continue;
       const YAML::Mark& mark = first->second;
@@ -189,6 +193,16 @@ class Reader {
   std::string path_;
   std::set<std::string> used_;
 };
+
+// The parameter a contact model's error names (plugin::ParameterReader writes "parameter 'x': ..."
+// and "unknown parameter 'x' (...)"), or "" when it names none.
+std::string named_parameter(const std::string& message) {
+  constexpr std::string_view marker = "parameter '";
+  const auto begin = message.find(marker);
+  if (begin == std::string::npos) return "";
+  const auto end = message.find('\'', begin + marker.size());
+  return end == std::string::npos ? "" : message.substr(begin + marker.size(), end - begin - marker.size());
+}
 
 // Applies one `a.b.0.c=value` override to the tree; returns the key path it set, as the readers
 // spell it (`a.b[0].c`).
@@ -239,11 +253,11 @@ std::string apply_override(YAML::Node root, const std::string& assignment) {
     const bool last = k + 1 == keys.size();
     if (node.IsSequence()) {
       std::size_t index = 0;
-      try {
-        index = std::stoul(keys[k]);
-      } catch (...) {
-        throw SceneError(fmt::format("--set '{}': '{}' must be a list index", assignment, keys[k]));
-      }
+      const std::string& key = keys[k];
+      // The whole key, digits only: "1abc", "-1" and " 1" are not indices.
+      if (const auto [end, error] = std::from_chars(key.data(), key.data() + key.size(), index);
+          key.empty() || error != std::errc{} || end != key.data() + key.size())
+        throw SceneError(fmt::format("--set '{}': '{}' must be a list index (0, 1, ...)", assignment, key));
       if (index >= node.size()) throw SceneError(fmt::format("--set '{}': index {} is beyond the list's {} items", assignment, index, node.size()));
       set_path += fmt::format("[{}]", index);
       if (last) {
@@ -450,7 +464,11 @@ Scene read_scene(YAML::Node root, const std::string& name, const fs::path& base,
     } catch (const PluginError& error) {
       model.fail(error.what());
     } catch (const Error& error) {
-      (entry.has("parameters") ? entry.child("parameters") : model).fail(error.what());
+      if (!entry.has("parameters")) model.fail(error.what());
+      Reader listed = entry.child("parameters");
+      // Point at the parameter the model names (its line, or its --set), where it is given.
+      if (const std::string key = named_parameter(error.what()); !key.empty() && listed.has(key)) listed.child(key).fail(error.what());
+      listed.fail(error.what());
     }
     entry.finish("materials, model, parameters");
   }

@@ -125,6 +125,13 @@ TEST_SUITE("scene") {
          {"bad.yaml:14:", "interactions[1].materials", "[soil, soil] is given twice", "interactions[0].materials", "bad.yaml:11:"}},
         {"list as a top-level key", "seed: 3", "seed: 3\n? [a, b]\n: 1", {"bad.yaml:2:3", "(top level)", "plain text"}},
         {"mapping as a material name", "materials:\n", "materials:\n  {clay: 1}: {density: 1}\n", {"bad.yaml:8:3", "key 'materials'", "plain text"}},
+        // A model's parameter error points at the parameter (the mapping's position before).
+        {"model parameter out of range", "restitution: 0.5, friction: 0.4}", "restitution: 0.5, friction: -0.4}",
+         {"bad.yaml:16:46", "interactions[1].parameters.friction", "parameter 'friction': -0.4 is outside"}},
+        {"model parameter unknown", "restitution: 0.5, friction: 0.4}", "restitution: 0.5, friction: 0.4, frction: 1}",
+         {"bad.yaml:16:60", "interactions[1].parameters.frction", "unknown parameter 'frction'"}},
+        {"model parameter missing", "restitution: 0.5, friction: 0.4}", "restitution: 0.5}",
+         {"bad.yaml:16:17", "key 'interactions[1].parameters'", "missing parameter 'friction'"}},
     };
     for (const auto& entry : table) {
       const std::string what = entry.what;
@@ -150,6 +157,10 @@ TEST_SUITE("scene") {
     tilth::SceneOptions wrong;
     wrong.set = {"interactions.5.parameters.friction=0.3"};
     CHECK(scene_error(valid_scene, wrong).find("index 5 is beyond the list's 2 items") != std::string::npos);
+    for (const std::string index : {"1abc", "-1", "+1", ""}) {  // read as 1 (or wrapped) before
+      wrong.set = {"interactions." + index + ".parameters.friction=0.3"};
+      CHECK(scene_error(valid_scene, wrong).find("'" + index + "' must be a list index") != std::string::npos);
+    }
     wrong.set = {"materials.clay.density=2000"};
     CHECK(scene_error(valid_scene, wrong).find("the scene has no key 'materials.clay'") != std::string::npos);
     wrong.set = {"materials.soil.poisson_ratio=0.6"};
@@ -157,6 +168,10 @@ TEST_SUITE("scene") {
     // Under a YAML alias one node stands in two places: overriding it in one would change both.
     const std::string aliased = replaced(replaced(valid_scene, "  soil: {density: 2610", "  soil: &soil {density: 2610"),
                                          "  steel: {density: 7865, shear_modulus: 7.9e10, poisson_ratio: 0.3}", "  steel: *soil");
+    // yaml-cpp takes `<<` for a plain key, so the merged keys would go missing unexplained.
+    const std::string merged = replaced(replaced(valid_scene, "  soil: {density: 2610", "  soil: &soil {density: 2610"),
+                                        "  steel: {density: 7865,", "  steel: {<<: *soil, density: 7865,");
+    CHECK(scene_error(merged, tilth::SceneOptions{}).find("materials.steel.<<': YAML merge keys (<<) are not supported") != std::string::npos);
     wrong.set = {"materials.steel.density=7865"};
     CHECK(scene_error(aliased, wrong).find("materials.soil is one YAML node shared by an alias with materials.steel") != std::string::npos);
     wrong.set = {"stop.end_time=0.02"};  // elsewhere the alias does not matter
@@ -181,6 +196,8 @@ TEST_SUITE("scene") {
         {{"stop.end_time=-1"}, {"--set 'stop.end_time=-1': key 'stop.end_time'", "> 0"}},
         {{"simulation.timestep=1e-5"}, {"--set 'simulation.timestep=1e-5': key 'simulation.timestep'", "unknown key"}},
         {{"materials.soil={density: 2700}"}, {"--set 'materials.soil={density: 2700}': key 'materials.soil'", "missing key 'shear_modulus'"}},
+        {{"interactions.0.parameters.friction=-1"},
+         {"--set 'interactions.0.parameters.friction=-1': key 'interactions[0].parameters.friction'", "-1 is outside"}},
         {{"interactions.1.parameters={friction: 0.4, friction: 0.5}"},
          {"--set 'interactions.1.parameters={friction: 0.4, friction: 0.5}'", "interactions[1].parameters.friction", "given twice"}},
         // The later override replaced the earlier one's value, so it is the one named.
