@@ -253,6 +253,10 @@ TEST_SUITE("cli") {
     CHECK(r.status == 2);
     r = run(dir, {"design", "bbd", "--factors", "9"});
     CHECK(r.status == 1);  // valid syntax, impossible design
+    for (const char* runs : {"8", "30"}) {  // each told the run counts there are (30 was "between 0 and 24")
+      r = run(dir, {"design", "pb", "--factors", "3", "--runs", runs});
+      CHECK(r.err.find("12, 20 or 24 runs, not " + std::string(runs)) != std::string::npos);
+    }
 
     const std::string bad = (dir / "bad.csv").string();
     write_text_file(bad, "G,C,Y\n0.2,0.02,30\n0.5,oops,40\n0.35,0.05,35\n");

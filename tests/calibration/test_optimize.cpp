@@ -8,6 +8,7 @@
 #include "test_support.hpp"
 #include "tilth_calibrate/errors.hpp"
 #include "tilth_calibrate/optimize.hpp"
+#include "tilth_calibrate/report.hpp"
 
 using namespace tilth::calibration;
 
@@ -43,6 +44,37 @@ TEST_SUITE("optimize") {
     CHECK(r.choice.distance_to_reference == doctest::Approx(0.25 * std::sqrt(2.0)).epsilon(1e-6));
     CHECK(r.samples.size() == 8);
     for (const auto& p : r.samples) CHECK(p.coded[0] + p.coded[1] == doctest::Approx(0.5).epsilon(1e-7));
+  }
+
+  TEST_CASE("the solution set's dimension: a surface inside the range, a corner or an edge at its end") {
+    OptimizeOptions o;
+    o.samples = 12;
+    // x1 + x2 = 2 only at the corner (1, 1); before, "a 1-dimensional surface", and 12 copies asked for silently became one.
+    o.target = 2.0;
+    const OptimizeResult corner = optimize_to_target(model_of("linear", {0.0, 1.0, 1.0}, 2), o);
+    CHECK(corner.attainable);
+    CHECK(corner.target_at_range_end);
+    CHECK(corner.solution_set_dimension == 0);
+    CHECK(corner.samples.size() < 12);
+    CHECK(corner.samples_note.find("of the 12 points asked for") != std::string::npos);
+    const PolynomialModel plane3 = model_of("linear", {0.0, 1.0, 1.0, 1.0}, 3);
+    CHECK(format_optimum(plane3, optimize_to_target(plane3, o), 5).find("reached on a 2-dimensional surface inside the box") !=
+          std::string::npos);
+    o.target = 3.0;  // the corner of the cube
+    const OptimizeResult cube_corner = optimize_to_target(plane3, o);
+    CHECK(cube_corner.solution_set_dimension == 0);
+    CHECK(format_optimum(plane3, cube_corner, 5).find("the model's maximum over the box, reached only on its boundary, on a set of "
+                                                      "dimension 0 (a point)") != std::string::npos);
+    // x1 = 1 is an edge of the square: 1-dimensional, but at the range's end.
+    o.target = 1.0;
+    const OptimizeResult edge = optimize_to_target(model_of("linear", {0.0, 1.0, 0.0}, 2), o);
+    CHECK(edge.target_at_range_end);
+    CHECK(edge.solution_set_dimension == 1);
+    o.target = 0.5;
+    const OptimizeResult inside = optimize_to_target(model_of("linear", {0.0, 1.0, 1.0}, 2), o);
+    CHECK_FALSE(inside.target_at_range_end);
+    CHECK(inside.solution_set_dimension == 1);
+    CHECK(inside.samples_note.empty());
   }
 
   TEST_CASE("a model of the intercept alone is no calibration, and says so") {

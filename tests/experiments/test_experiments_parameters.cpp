@@ -106,6 +106,11 @@ TEST_SUITE("experiments") {
   }
 
   TEST_CASE("checks that involve several keys say which") {
+    // Checked before the bed is poured and settled (it was found only after the drop phase).
+    CHECK_THROWS_WITH_AS(
+        resolve("rod-drop", ex::ParameterSet().set("release", "full_height").set("drop_height", 2.0).set("max_drop_time", 0.5)),
+        doctest::Contains("max_drop_time (0.5 s) is not longer than the free fall from drop_height (2 m), 0.6386 s"), ex::ParameterError);
+    CHECK_NOTHROW(resolve("rod-drop", ex::ParameterSet().set("release", "near_surface").set("drop_height", 2.0).set("max_drop_time", 0.5)));
     CHECK_THROWS_WITH_AS(resolve("repose-funnel", ex::ParameterSet().set("fit_window_low", 0.8).set("fit_window_high", 0.5)),
                          doctest::Contains("fit_window_low (0.8) must be below fit_window_high (0.5)"), ex::ParameterError);
     CHECK_THROWS_WITH_AS(resolve("repose-funnel", ex::ParameterSet().set("funnel_outlet_diameter", 0.005)),

@@ -129,6 +129,15 @@ void derive_rod(ResolvedParameters& p) {
                                      "container_diameter ({} m)), or the surface height takes in the columns along the wall; lower "
                                      "surface_radius or widen the container (container_diameter or scale)",
                                      e, surface, inside, p.number("container_diameter")));
+  // Released from the full height the rod falls freely for sqrt(2 h / g) before it touches the
+  // bed; a drop phase shorter than that would end, after the whole settling, with no impact.
+  if (p.text("release") == "full_height" && p.number("gravity") > 0.0) {
+    const double fall_time = std::sqrt(2.0 * p.number("drop_height") / p.number("gravity"));
+    if (!(fall_time < p.number("max_drop_time")))
+      throw ParameterError(fmt::format("{}: max_drop_time ({} s) is not longer than the free fall from drop_height ({} m), {:.4g} s: the rod "
+                                       "would not reach the bed; raise max_drop_time",
+                                       e, p.number("max_drop_time"), p.number("drop_height"), fall_time));
+  }
 }
 
 // A bed world: the soil model plus the container (and its rough floor, if asked for).

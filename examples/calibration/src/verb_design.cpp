@@ -61,7 +61,7 @@ int design(Arguments raw) {
 
   Design d;
   if (kind == "pb") {
-    d = plackett_burman(factors, args.integer("runs", 0, 0, 24), centre);
+    d = plackett_burman(factors, args.integer("runs", 0, 0, 1 << 20), centre);  // the design names the run counts it has
   } else if (kind == "bbd") {
     d = box_behnken(factors, centre);
   } else if (kind == "ccd") {

@@ -88,7 +88,8 @@ int optimize(Arguments raw) {
     doc.set("reference", std::move(reference));
     doc.set("rule", result.rule);
     doc.set("choice", point(result.choice));
-    doc.set("solution_set_dimension", result.attainable ? static_cast<double>(model.factor_count() - 1) : 0.0);
+    doc.set("solution_set_dimension", static_cast<double>(result.solution_set_dimension));
+    if (!result.samples_note.empty()) doc.set("samples_note", result.samples_note);
     json::Value samples = json::Value::array();
     for (const auto& s : result.samples) samples.push_back(point(s));
     doc.set("samples", std::move(samples));

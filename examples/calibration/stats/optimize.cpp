@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -254,6 +256,31 @@ OptimizeResult optimize_to_target(const PolynomialModel& model, const OptimizeOp
     std::sort(result.samples.begin(), result.samples.end(), [](const SolutionPoint& a, const SolutionPoint& b) {
       return a.distance_to_reference < b.distance_to_reference;
     });
+    if (static_cast<int>(result.samples.size()) < options.samples)
+      result.samples_note = fmt::format("{} of the {} points asked for: the other starts reached points already in the sample (within "
+                                        "1e-6 coded units), so the solution set is small or its other parts are hard to reach",
+                                        result.samples.size(), options.samples);
+  }
+
+  // The set's dimension: k - 1 where the target lies strictly inside the model's range (a level
+  // set crossing the box); at the range's end the target is the model's extreme over the box,
+  // reached on a corner, an edge or a face: there it is the rank of the sample's spread.
+  const auto k_dims = static_cast<int>(k);
+  if (no_factor_term) {
+    result.solution_set_dimension = k_dims;  // the whole box predicts the target
+  } else if (result.box_min < options.target - tol && result.box_max > options.target + tol) {
+    result.solution_set_dimension = k_dims - 1;
+  } else {
+    result.target_at_range_end = true;
+    Eigen::MatrixXd spread(static_cast<Eigen::Index>(result.samples.size()), static_cast<Eigen::Index>(k));
+    for (std::size_t i = 0; i < result.samples.size(); ++i)
+      for (std::size_t f = 0; f < k; ++f)
+        spread(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(f)) = result.samples[i].coded[f] - result.choice.coded[f];
+    // Directions the samples spread along by more than 1e-4 coded units (they sit on the set to
+    // the solver's tolerance, so a corner's "spread" is far smaller).
+    const Eigen::VectorXd extent = spread.jacobiSvd().singularValues();
+    result.solution_set_dimension = static_cast<int>((extent.array() > 1e-4).count());
+    result.solution_set_dimension = std::min(result.solution_set_dimension, k_dims - 1);
   }
   return result;
 }

@@ -94,9 +94,19 @@ std::string format_optimum(const PolynomialModel& model, const OptimizeResult& r
   if (!r.attainable) {
     out += "the target cannot be reached inside the box\n";
   } else {
-    out += fmt::format("the target is reached on a {}-dimensional surface inside the box; any point of it is an "
-                       "equally good optimum (desirability 1)\n",
-                       model.factor_count() - 1);
+    const int dimension = r.solution_set_dimension;
+    if (!r.target_at_range_end)
+      out += fmt::format("the target is reached on a {}-dimensional {} inside the box; any point of it is an equally good optimum "
+                         "(desirability 1)\n",
+                         dimension, dimension == static_cast<int>(model.factor_count()) ? "region (the whole box)" : "surface");
+    else
+      out += fmt::format("the target is the model's {} over the box, reached only on its boundary, on a set of dimension {}{}: "
+                         "settings beyond the box may reach it too, so widen the levels to know\n",
+                         r.target >= 0.5 * (r.box_min + r.box_max) ? "maximum" : "minimum", dimension,
+                         dimension == 0 ? " (a point)" : " (the rank of the sampled points' spread)");
+  }
+  if (!r.samples_note.empty()) {
+    out += "note: " + r.samples_note + "\n";
   }
   out += fmt::format("choice: {}: {} = {:.6g}, desirability {:.4f}, {:.4f} coded units from the reference\n",
                      point_text(model, r.choice.actual), model.response, r.choice.predicted, r.choice.desirability,
