@@ -156,6 +156,37 @@ TEST_SUITE("experiments") {
                          tilth::Error);
   }
 
+  TEST_CASE("slope-friction: a lump that rolls over a base that holds is said not to measure the friction") {
+    // Steel friction 0.9 and hardly any rolling resistance: the lump moves near 19 deg, far
+    // below atan(0.9) = 42 deg, its base spheres rolling (their contact points slip at a fifth
+    // of its speed). Before, nothing said that tan(angle) was not the friction coefficient.
+    const auto rolling = ex::run_experiment("slope-friction",
+                                            ex::ParameterSet()
+                                                .set("lump_particles", 30.0)
+                                                .set("steel_friction", 0.9)
+                                                .set("steel_rolling_friction", 0.02)
+                                                .set("initial_angle", 5.0)
+                                                .set("tilt_rate", 20.0)
+                                                .set("max_angle", 45.0),
+                                            1, quiet());
+    CHECK(value_of(rolling, "sliding_angle") < 30.0);
+    auto noted = [](const ex::ExperimentResult& result) {
+      return std::any_of(result.notes.begin(), result.notes.end(),
+                         [](const std::string& n) { return n.find("rolled or sheared over a base that held") != std::string::npos; });
+    };
+    CHECK(noted(rolling));
+    // The block that slides (the case above, rolling held) has no such note.
+    const auto sliding = ex::run_experiment("slope-friction",
+                                            ex::ParameterSet()
+                                                .set("steel_friction", 0.40)
+                                                .set("steel_rolling_friction", 0.40)
+                                                .set("surface_energy", 0.2)
+                                                .set("initial_angle", 15.0)
+                                                .set("tilt_rate", 5.0),
+                                            1, quiet());
+    CHECK_FALSE(noted(sliding));
+  }
+
   TEST_CASE("slope-friction: a lump that never slides is reported as a lower bound") {
     const auto result = ex::run_experiment("slope-friction",
                                            ex::ParameterSet()

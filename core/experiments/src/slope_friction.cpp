@@ -301,6 +301,7 @@ ExperimentResult run_slope(const ResolvedParameters& p, std::uint64_t seed, cons
   double sliding_angle = not_measured, crossed_angle = not_measured, crossed_time = 0.0;
   bool censored = false;
   std::size_t members = 0;
+  double base_slip_share = 1.0;  // the base's slip over the lump's speed when it was seen to move
   // The tilt as a table, for plots of creep against angle: the lump's speed, and the mean
   // slip of its base spheres' contact points on the plate (slip near the lump's speed:
   // sliding; slip near zero while the lump moves: its base spheres roll).
@@ -326,10 +327,11 @@ ExperimentResult run_slope(const ResolvedParameters& p, std::uint64_t seed, cons
                               angle, p.number("check_interval")));
     const Vec3 downslope = body.direction_to_world(-Vec3::UnitY());
     const double speed = (lump.velocity - body.surface_velocity(lump.centre)).dot(downslope);
-    if (trace.is_open()) {
+    // The mean downslope slip of the lump's base spheres' contact points on the plate.
+    std::size_t base = 0;
+    double slip = 0.0;
+    {
       const auto& particles = sim.particles();
-      std::size_t base = 0;
-      double slip = 0.0;
       for (std::size_t k = 0; k < particles.size(); ++k) {
         const double r = particles.radius[k];
         if (!lump.member[k] || (particles.position[k] - body.position).dot(normal) > 1.02 * r) continue;
@@ -337,9 +339,10 @@ ExperimentResult run_slope(const ResolvedParameters& p, std::uint64_t seed, cons
         slip += (particles.velocity[k] - r * particles.angular_velocity[k].cross(normal) - body.surface_velocity(point)).dot(downslope);
         ++base;
       }
-      trace << fmt::format("{:.6f},{:.5f},{},{:.6e},{},{:.6e}\n", sim.time(), angle, lump.members, speed, base,
-                           base > 0 ? slip / static_cast<double>(base) : 0.0);
+      slip = base > 0 ? slip / static_cast<double>(base) : 0.0;
     }
+    if (trace.is_open())
+      trace << fmt::format("{:.6f},{:.5f},{},{:.6e},{},{:.6e}\n", sim.time(), angle, lump.members, speed, base, slip);
     // The angle where the speed first passed the threshold, once it has stayed above it for
     // `hold`: a grain knocking into the lump jolts its centre of mass for a moment only.
     if (speed > threshold) {
@@ -347,6 +350,7 @@ ExperimentResult run_slope(const ResolvedParameters& p, std::uint64_t seed, cons
       if (sim.time() - crossed_time >= hold - 0.5 * sim.time_step()) {
         sliding_angle = crossed_angle;
         members = lump.members;
+        base_slip_share = speed > 0.0 ? slip / speed : 0.0;
       }
     } else {
       crossed_angle = not_measured;
@@ -362,6 +366,14 @@ ExperimentResult run_slope(const ResolvedParameters& p, std::uint64_t seed, cons
   if (sliding_angle < p.number("initial_angle") + 2.0 * p.number("tilt_rate") * p.number("check_interval") + 1e-9)
     result.notes.push_back(fmt::format("the lump slid as soon as tilting began at {} deg: start lower (initial_angle)", p.number("initial_angle")));
   if (members < count / 2) result.notes.push_back(fmt::format("the sliding lump held only {} of {} spheres", members, count));
+  // Sliding moves the base over the plate at about the lump's speed; a lump that rolls or shears
+  // over a base that holds (high steel friction) moves with its contact points nearly at rest,
+  // and tan(angle) is then not the soil-steel friction coefficient.
+  if (!censored && base_slip_share < 0.5)
+    result.notes.push_back(fmt::format("when the lump moved its base spheres' contact points slipped at only {:.0f} % of its speed: it "
+                                       "rolled or sheared over a base that held rather than slid, so static_friction = tan(sliding_angle) "
+                                       "bounds the soil-steel friction from below rather than measuring it",
+                                       100.0 * base_slip_share));
   result.record.observables.push_back(single("sliding_angle", sliding_angle, "deg"));
   result.record.observables.push_back(single("static_friction", std::tan(sliding_angle * degree), "1"));
   for (auto& o : result.record.observables) o.estimate.lower_bound = censored;
