@@ -25,7 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* usage = R"(usage:
+constexpr const char* usage = R"(usage (each command takes --help):
   tilth run SCENE.yaml --out DIR [--set key.path=value]... [--threads N] [--seed S]
   tilth plugins [--load FILE]...
   tilth experiment repose-funnel|rod-drop|slope-friction [--set key=value]... [--seed S] --out DIR
@@ -34,9 +34,10 @@ constexpr const char* usage = R"(usage:
 constexpr const char* run_help = R"(usage: tilth run SCENE.yaml --out DIR [--set key.path=value]... [--threads N] [--seed S]
 Runs a scene file (its format: README.md, "Scene format") and writes its outputs and summary.yaml to DIR.
 options:
-  --out DIR             output folder (created; files are replaced atomically)
+  --out DIR             output folder (created; summary.yaml and frames are written whole, by rename;
+                        geometry_forces.csv is rewritten as the run goes)
   --set key.path=value  override one scene value, e.g. --set materials.soil.density=2000 (repeatable)
-  --threads N           threads of the step (1..1024)
+  --threads N           threads of the step (1..1024; default 1)
   --seed S              seed of the scene's random insertion (replaces the scene's `seed`)
 Warnings (an unstable fixed step, an absurd step count, no particles at the end, an unfinished
 source) go to stderr and under `warnings:` in summary.yaml.
@@ -90,8 +91,9 @@ int run_command(const std::vector<std::string>& args) {
     const double needed = *end_time / simulation.time_step();
     const bool capped = scene.stop.max_steps && static_cast<double>(*scene.stop.max_steps) <= absurd_steps;
     if (needed > absurd_steps && !capped)
-      warnings.push_back(fmt::format("the run needs about {:.3g} steps (end_time {:.4g} s / time step {:.4g} s): check the materials' "
-                                     "units (density in kg/m^3, shear modulus in Pa) and the smallest radius",
+      warnings.push_back(fmt::format("end_time would take about {:.3g} steps (end_time {:.4g} s / time step {:.4g} s), unless a rest "
+                                     "criterion stops the run first: check the materials' units (density in kg/m^3, shear modulus in "
+                                     "Pa) and the smallest radius",
                                      needed, *end_time, simulation.time_step()));
   }
   for (const auto& warning : warnings) fmt::print(stderr, "tilth: warning: {}\n", warning);

@@ -611,8 +611,13 @@ std::string Simulation::set_up_for() const {
 
 void Simulation::require_set_up_for_particles(bool finite_state) const {
   const ParticleStore& p = particles_;
+  // The first particle that has blown up, reported after the set-up checks: a radius changed
+  // through particles() is the cause to name when it also made the particle blow up.
+  std::size_t blown_up = p.size();
   for (std::size_t k = 0; k < p.size(); ++k) {
-    if (finite_state) require_finite_particle(p, k, steps_, time_, time_step_);
+    if (finite_state && blown_up == p.size() &&
+        !(p.position[k].allFinite() && p.velocity[k].allFinite() && p.angular_velocity[k].allFinite()))
+      blown_up = k;
     const MaterialId material = p.material[k];
     if (material >= materials_.size())
       throw Error(fmt::format("particle {} at t = {} s has material id {}, out of range: changed through particles()", p.id[k], time_,
@@ -621,6 +626,7 @@ void Simulation::require_set_up_for_particles(bool finite_state) const {
       throw Error(fmt::format("particle {} at t = {} s has radius {} m and material '{}', changed through particles(); {}", p.id[k], time_,
                               p.radius[k], materials_[material].name, set_up_for()));
   }
+  if (blown_up < p.size()) require_finite_particle(p, blown_up, steps_, time_, time_step_);
 }
 
 void Simulation::require_set_up_for_bodies() const {
@@ -720,8 +726,9 @@ void Simulation::initialise() {
   impl.update_ranges(max_radius);
   for (auto& entry : impl.pair_table)
     if (entry) impl.history_stride = std::max(impl.history_stride, entry->history_slots);
-  // The step is the caller's fixed one or the shortest any particle material needs at the
-  // smallest radius (time_step_needed's rule, which later particles are held to).
+  // The step is the caller's fixed one or the Rayleigh fraction's, no longer than any model
+  // allows: the shortest any particle material needs at the smallest radius (time_step_needed's
+  // rule, which later particles are held to).
   if (settings_.time_step && !(*settings_.time_step > 0.0)) throw Error("time_step must be positive");
   time_step_ = settings_.time_step.value_or(std::numeric_limits<double>::infinity());
   std::string limiting_model;  // the contact model whose critical time step sets the step, if one does

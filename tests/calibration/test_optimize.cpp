@@ -63,13 +63,30 @@ TEST_SUITE("optimize") {
     o.target = 3.0;  // the corner of the cube
     const OptimizeResult cube_corner = optimize_to_target(plane3, o);
     CHECK(cube_corner.solution_set_dimension == 0);
-    CHECK(format_optimum(plane3, cube_corner, 5).find("the model's maximum over the box, reached only on its boundary, on a set of "
-                                                      "dimension 0 (a point)") != std::string::npos);
+    CHECK(format_optimum(plane3, cube_corner, 5).find("the model's maximum over the box, reached on a set of dimension 0 (a point) on the "
+                                                      "box's boundary") != std::string::npos);
     // x1 = 1 is an edge of the square: 1-dimensional, but at the range's end.
     o.target = 1.0;
     const OptimizeResult edge = optimize_to_target(model_of("linear", {0.0, 1.0, 0.0}, 2), o);
     CHECK(edge.target_at_range_end);
     CHECK(edge.solution_set_dimension == 1);
+    // Without samples asked for the dimension is still measured (it decomposed an empty matrix).
+    o.samples = 0;
+    o.target = 2.0;
+    const OptimizeResult unsampled = optimize_to_target(model_of("linear", {0.0, 1.0, 1.0}, 2), o);
+    CHECK(unsampled.samples.empty());
+    CHECK(unsampled.solution_set_dimension == 0);
+    CHECK(unsampled.extreme_on_boundary);
+    // A quadratic's maximum at the centre is inside the box, not on its boundary.
+    const PolynomialModel dome = model_of("quadratic", {0.0, 0.0, 0.0, 0.0, -1.0, -1.0}, 2);
+    o.target = 0.0;
+    const OptimizeResult top = optimize_to_target(dome, o);
+    CHECK(top.target_at_range_end);
+    CHECK_FALSE(top.extreme_on_boundary);
+    CHECK(top.solution_set_dimension == 0);
+    CHECK(format_optimum(dome, top, 5).find("the model's maximum over the box, reached on a set of dimension 0 (a point) inside the box") !=
+          std::string::npos);
+    o.samples = 12;
     o.target = 0.5;
     const OptimizeResult inside = optimize_to_target(model_of("linear", {0.0, 1.0, 1.0}, 2), o);
     CHECK_FALSE(inside.target_at_range_end);

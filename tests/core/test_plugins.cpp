@@ -230,5 +230,32 @@ TEST_SUITE("plugins") {
       const std::string expected = fmt::format("contact model 'fixed_critical_step' gives a critical time step of {} s", bad);
       CHECK_THROWS_WITH_AS(refused->initialise(), doctest::Contains(expected.c_str()), tilth::Error);
     }
+    // A fixed step longer than the model's is shortened to it; a shorter one is kept.
+    for (const double fixed : {0.5 * rayleigh_step, 0.1 * rayleigh_step}) {
+      auto capped = set_up(0.25 * rayleigh_step);
+      capped->settings().time_step = fixed;
+      capped->initialise();
+      CHECK(capped->time_step() == std::min(fixed, 0.25 * rayleigh_step));
+    }
+  }
+
+  TEST_CASE("a NaN critical step is refused even where another material's model gives a number") {
+    // Two particle materials: soil's own model gives NaN, soil-clay and clay-clay 1 s. Before,
+    // the next model's 1 s replaced the NaN and the run went on.
+    auto host = std::make_shared<tilth::PluginHost>();
+    host->load(broken / "fixed_critical_step.so");
+    tilth::Simulation sim(host);
+    const tilth::MaterialId soil = sim.add_material({"soil", 2610.0, 1.15e7, 0.41});
+    const tilth::MaterialId clay = sim.add_material({"clay", 2610.0, 1.15e7, 0.41});
+    tilth::Parameters nan_step, one_second;
+    nan_step.set("critical_step", 1.0).set("not_a_number", 1.0);
+    one_second.set("critical_step", 1.0);
+    sim.set_interaction(soil, soil, "fixed_critical_step", nan_step);
+    sim.set_interaction(soil, clay, "fixed_critical_step", one_second);
+    sim.set_interaction(clay, clay, "fixed_critical_step", one_second);
+    sim.add_particle(tilth::Vec3::Zero(), 1e-3, soil);
+    sim.add_particle(tilth::Vec3(0.01, 0, 0), 1e-3, clay);
+    CHECK_THROWS_WITH_AS(sim.initialise(), doctest::Contains("contact model 'fixed_critical_step' gives a critical time step of nan s"),
+                         tilth::Error);
   }
 }

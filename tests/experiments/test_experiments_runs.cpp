@@ -318,7 +318,7 @@ output: {progress: false, geometry_force_interval: 0.001}
     REQUIRE(std::system((tilth_cli.string() + " run " + scene.string() + " --set stop.end_time=1e9 --set stop.max_speed=1e6 --out " +
                          (dir / "o4").string() + " > " + log + " 2>&1")
                             .c_str()) == 0);
-    CHECK(read_text(log).find("tilth: warning: the run needs about") != std::string::npos);
+    CHECK(read_text(log).find("tilth: warning: end_time would take about") != std::string::npos);
     CHECK(YAML::LoadFile((dir / "o4" / "summary.yaml").string())["warnings"].IsSequence());
     // Help is help, not an unknown option.
     REQUIRE(std::system((tilth_cli.string() + " run --help > " + log + " 2>&1").c_str()) == 0);

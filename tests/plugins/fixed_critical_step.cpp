@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // A contact model whose critical time step is whatever its parameter `critical_step` (s) says,
-// zero and negative included: the host must size the step by it and refuse one that is not
-// positive, naming the model. It exerts no force.
+// zero and negative included, or NaN where `not_a_number` is 1: the host must size the step by
+// it and refuse one that is not positive, naming the model. It exerts no force.
 #include <limits>
 
 #include "tilth/plugin/plugin.hpp"
@@ -12,7 +12,8 @@ class FixedCriticalStep final : public tilth::plugin::PairwiseContactModel<Fixed
   explicit FixedCriticalStep(const tilth::abi::PairSetup& setup) {
     tilth::plugin::ParameterReader parameters(setup.parameters);
     critical_step_ = parameters.number("critical_step", -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
-    parameters.finish("critical_step");
+    if (parameters.number_or("not_a_number", 0.0, 0.0, 1.0) == 1.0) critical_step_ = std::numeric_limits<double>::quiet_NaN();
+    parameters.finish("critical_step, not_a_number");
   }
   [[nodiscard]] double critical_time_step(double /*radius*/, double /*mass*/) const noexcept override { return critical_step_; }
   void contact(const tilth::plugin::ContactState&, tilth::plugin::ContactResult out, double*) const noexcept {

@@ -89,6 +89,8 @@ int optimize(Arguments raw) {
     doc.set("rule", result.rule);
     doc.set("choice", point(result.choice));
     doc.set("solution_set_dimension", static_cast<double>(result.solution_set_dimension));
+    doc.set("target_at_range_end", result.target_at_range_end);
+    if (result.target_at_range_end) doc.set("extreme_on_boundary", result.extreme_on_boundary);
     if (!result.samples_note.empty()) doc.set("samples_note", result.samples_note);
     json::Value samples = json::Value::array();
     for (const auto& s : result.samples) samples.push_back(point(s));

@@ -243,28 +243,45 @@ OptimizeResult optimize_to_target(const PolynomialModel& model, const OptimizeOp
       "reference point",
       model.response, options.target);
 
-  // The sample: seeded, spread starting points, each moved to its nearest surface point.
-  if (options.samples > 0) {
-    const auto seeds = start_points(k, std::max(options.samples, 2), options.seed);
-    for (std::size_t i = 0; i < seeds.size() && static_cast<int>(result.samples.size()) < options.samples; ++i) {
+  // A sample: seeded, spread starting points, each moved to its nearest surface point; the
+  // starts that reach no point and those that reach one already held are counted.
+  struct Sample {
+    std::vector<SolutionPoint> points;
+    int unreached = 0, repeated = 0;
+  };
+  auto sample = [&](int wanted) {
+    Sample drawn;
+    const auto seeds = start_points(k, std::max(wanted, 2), options.seed);
+    for (std::size_t i = 0; i < seeds.size() && static_cast<int>(drawn.points.size()) < wanted; ++i) {
       const auto x = project(seeds[i], crossing_from(seeds[i]));
-      if (!x) continue;
-      const bool duplicate = std::any_of(result.samples.begin(), result.samples.end(),
+      if (!x) {
+        ++drawn.unreached;
+        continue;
+      }
+      const bool duplicate = std::any_of(drawn.points.begin(), drawn.points.end(),
                                          [&](const SolutionPoint& s) { return distance(s.coded, *x) < 1e-6; });
-      if (!duplicate) result.samples.push_back(make_point(*x));
+      if (duplicate) ++drawn.repeated;
+      else drawn.points.push_back(make_point(*x));
     }
+    return drawn;
+  };
+  if (options.samples > 0) {
+    const Sample drawn = sample(options.samples);
+    result.samples = drawn.points;
     std::sort(result.samples.begin(), result.samples.end(), [](const SolutionPoint& a, const SolutionPoint& b) {
       return a.distance_to_reference < b.distance_to_reference;
     });
     if (static_cast<int>(result.samples.size()) < options.samples)
-      result.samples_note = fmt::format("{} of the {} points asked for: the other starts reached points already in the sample (within "
-                                        "1e-6 coded units), so the solution set is small or its other parts are hard to reach",
-                                        result.samples.size(), options.samples);
+      result.samples_note = fmt::format("{} of the {} points asked for: of the other starts {} reached a point already in the sample "
+                                        "(within 1e-6 coded units) and {} no point of the set, so the set is small or parts of it "
+                                        "are hard to reach",
+                                        result.samples.size(), options.samples, drawn.repeated, drawn.unreached);
   }
 
   // The set's dimension: k - 1 where the target lies strictly inside the model's range (a level
   // set crossing the box); at the range's end the target is the model's extreme over the box,
-  // reached on a corner, an edge or a face: there it is the rank of the sample's spread.
+  // reached at a point, on an edge or on a face: there it is the rank of a sample's spread (one
+  // of at least 4k points drawn for it, whatever --samples asked for).
   const auto k_dims = static_cast<int>(k);
   if (no_factor_term) {
     result.solution_set_dimension = k_dims;  // the whole box predicts the target
@@ -272,15 +289,20 @@ OptimizeResult optimize_to_target(const PolynomialModel& model, const OptimizeOp
     result.solution_set_dimension = k_dims - 1;
   } else {
     result.target_at_range_end = true;
-    Eigen::MatrixXd spread(static_cast<Eigen::Index>(result.samples.size()), static_cast<Eigen::Index>(k));
-    for (std::size_t i = 0; i < result.samples.size(); ++i)
+    std::vector<SolutionPoint> probe = sample(std::max(options.samples, 4 * k_dims)).points;
+    probe.push_back(result.choice);
+    Eigen::MatrixXd spread(static_cast<Eigen::Index>(probe.size()), static_cast<Eigen::Index>(k));
+    for (std::size_t i = 0; i < probe.size(); ++i)
       for (std::size_t f = 0; f < k; ++f)
-        spread(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(f)) = result.samples[i].coded[f] - result.choice.coded[f];
-    // Directions the samples spread along by more than 1e-4 coded units (they sit on the set to
+        spread(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(f)) = probe[i].coded[f] - result.choice.coded[f];
+    // Directions the points spread along by more than 1e-4 coded units (they sit on the set to
     // the solver's tolerance, so a corner's "spread" is far smaller).
     const Eigen::VectorXd extent = spread.jacobiSvd().singularValues();
-    result.solution_set_dimension = static_cast<int>((extent.array() > 1e-4).count());
-    result.solution_set_dimension = std::min(result.solution_set_dimension, k_dims - 1);
+    result.solution_set_dimension = std::min(static_cast<int>((extent.array() > 1e-4).count()), k_dims - 1);
+    // A quadratic's extreme may be a stationary point inside the box rather than on its boundary.
+    result.extreme_on_boundary = std::any_of(probe.begin(), probe.end(), [](const SolutionPoint& point) {
+      return std::any_of(point.coded.begin(), point.coded.end(), [](double x) { return std::abs(x) >= 1.0 - 1e-6; });
+    });
   }
   return result;
 }

@@ -100,10 +100,11 @@ std::string format_optimum(const PolynomialModel& model, const OptimizeResult& r
                          "(desirability 1)\n",
                          dimension, dimension == static_cast<int>(model.factor_count()) ? "region (the whole box)" : "surface");
     else
-      out += fmt::format("the target is the model's {} over the box, reached only on its boundary, on a set of dimension {}{}: "
-                         "settings beyond the box may reach it too, so widen the levels to know\n",
+      out += fmt::format("the target is the model's {} over the box, reached on a set of dimension {}{} {}\n",
                          r.target >= 0.5 * (r.box_min + r.box_max) ? "maximum" : "minimum", dimension,
-                         dimension == 0 ? " (a point)" : " (the rank of the sampled points' spread)");
+                         dimension == 0 ? " (a point)" : " (the rank of the sampled points' spread)",
+                         r.extreme_on_boundary ? "on the box's boundary: settings beyond the box may reach it too, so widen the levels to know"
+                                               : "inside the box (a stationary point of the model)");
   }
   if (!r.samples_note.empty()) {
     out += "note: " + r.samples_note + "\n";

@@ -61,10 +61,11 @@ struct OptimizeResult {
   std::string samples_note;            // why there are fewer samples than asked for; empty when not
   // Of {x in box : y(x) = target}: k - 1 when the target is strictly inside the model's range
   // over the box, k for a model without a factor term, and at an end of the range (the target
-  // is the model's extreme, reached on the box's boundary) the rank of the samples' spread
-  // (0 for a single corner); 0 when the target is not attainable.
+  // is the model's extreme) the rank of a sample's spread (0 for a single point); 0 when the
+  // target is not attainable.
   int solution_set_dimension = 0;
   bool target_at_range_end = false;  // the target is the model's minimum or maximum over the box
+  bool extreme_on_boundary = false;  // with target_at_range_end: reached on the box's boundary, not only inside
   TargetDesirability desirability;
 };
 
