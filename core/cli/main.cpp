@@ -39,8 +39,8 @@ options:
   --set key.path=value  override one scene value, e.g. --set materials.soil.density=2000 (repeatable)
   --threads N           threads of the step (1..1024; default 1)
   --seed S              seed of the scene's random insertion (replaces the scene's `seed`)
-Warnings (an unstable fixed step, an absurd step count, no particles at the end, an unfinished
-source) go to stderr and under `warnings:` in summary.yaml.
+Warnings (an unstable fixed step, an absurd step count, particles created inside geometry, no
+particles at the end, an unfinished source) go to stderr and under `warnings:` in summary.yaml.
 )";
 
 int usage_error(const std::string& message) {
@@ -103,6 +103,11 @@ int run_command(const std::vector<std::string>& args) {
   if (simulation.particles().empty())
     warnings.push_back("the run ended with no particles: none were created, or all left the domain (check the insertion regions, "
                        "the domain and the time step)");
+  if (const auto& inside = simulation.insertion_overlaps(); inside.particles > 0)
+    warnings.push_back(fmt::format("{} particles were created overlapping geometry by more than a tenth of their radius (the first: {}): "
+                                   "an insertion region reaches into a body, and such spheres are pushed out at speed; keep the regions "
+                                   "clear of the geometry",
+                                   inside.particles, inside.first));
   if (!simulation.sources_finished())
     warnings.push_back("a particle source had not created all its particles when the run stopped (its region full, or the run "
                        "shorter than the insertion): the particle count is short of the scene's");

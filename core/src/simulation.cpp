@@ -427,6 +427,7 @@ struct Simulation::Impl {
   std::vector<std::vector<abi::SurfaceContact>> surface_scratch;  // [thread]
   std::vector<Eigen::Matrix3d> to_world;  // [body] this step's rotation
   std::vector<abi::NewParticle> fresh = std::vector<abi::NewParticle>(256);
+  InsertionOverlaps insertion_overlaps;
 
   std::vector<std::vector<Batch>> pair_batches;  // [thread][pair type]
   std::vector<std::vector<Batch>> wall_batches;  // [thread][pair type]
@@ -661,6 +662,29 @@ void Simulation::check_emitted(std::size_t k, std::size_t made) const {
                               "velocity ({}, {}, {}) m/s: radius out of range or a value not finite",
                               source_name(k), j, made, time_, f.radius, source.min_radius(), source.max_radius(), position.x(),
                               position.y(), position.z(), velocity.x(), velocity.y(), velocity.z()));
+  }
+}
+
+const InsertionOverlaps& Simulation::insertion_overlaps() const { return impl_->insertion_overlaps; }
+
+void Simulation::count_insertion_overlap(std::size_t slot) {
+  const ParticleStore& p = particles_;
+  auto& scratch = impl_->surface_scratch.front();
+  for (const GeometryBody& body : geometry_) {
+    const Vec3 local = body.orientation.conjugate() * (p.position[slot] - body.position);
+    std::size_t count = body.shape->find_contacts(local.data(), p.radius[slot], 0.0, scratch.data(), scratch.size());
+    if (count > scratch.size()) {
+      scratch.resize(count);
+      count = std::min(body.shape->find_contacts(local.data(), p.radius[slot], 0.0, scratch.data(), scratch.size()), scratch.size());
+    }
+    double deepest = 0.0;
+    for (std::size_t e = 0; e < count; ++e) deepest = std::max(deepest, scratch[e].overlap);
+    if (!(deepest > 0.1 * p.radius[slot])) continue;
+    auto& overlaps = impl_->insertion_overlaps;
+    if (overlaps.particles++ == 0)
+      overlaps.first = fmt::format("particle {} (radius {} m) at ({}, {}, {}) m, {:.3g} m into '{}'", p.id[slot], p.radius[slot],
+                                   p.position[slot].x(), p.position[slot].y(), p.position[slot].z(), deepest, body.name);
+    return;
   }
 }
 
@@ -1475,8 +1499,9 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
               check_emitted(static_cast<std::size_t>(&s - impl.sources.data()), made);
               for (std::size_t k = 0; k < made; ++k) {
                 const auto& f = fresh[k];
-                p.add(Vec3(f.position[0], f.position[1], f.position[2]), f.radius, materials_[s.material].density, s.material,
-                      Vec3(f.velocity[0], f.velocity[1], f.velocity[2]));
+                const std::size_t slot = p.add(Vec3(f.position[0], f.position[1], f.position[2]), f.radius,
+                                               materials_[s.material].density, s.material, Vec3(f.velocity[0], f.velocity[1], f.velocity[2]));
+                count_insertion_overlap(slot);
               }
               if (made > 0) impl.rebuild_needed = true;
             }

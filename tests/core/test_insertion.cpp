@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "support/engine_fixtures.hpp"
 #include "tilth/insertion.hpp"
 
 using tilth::Vec3;
@@ -92,5 +93,33 @@ TEST_SUITE("insertion") {
     }
     CHECK(all_same);
     CHECK(any_different);
+  }
+
+  TEST_CASE("spheres a source creates inside a wall are counted, naming the first") {
+    // The sources see the particles, not the bodies: a region reaching below a floor fills it too.
+    auto pour_over_floor = [](double region_bottom, double region_top) {
+      auto world = std::make_unique<tilth::testing::SoilWorld>(tilth::testing::ModelUnderTest{"hertz_mindlin", {}}, 0.5, 0.5, 0.0);
+      world->add_plane(Vec3::Zero(), Vec3::UnitZ());
+      tilth::InsertionSettings pour;
+      pour.region.lower = Vec3(-0.01, -0.01, region_bottom);
+      pour.region.upper = Vec3(0.01, 0.01, region_top);
+      pour.sizes = tilth::SizeDistribution::fixed(1e-3);
+      pour.count = 40;
+      world->simulation->add_source(tilth::make_insertion(pour, 3), world->soil);
+      world->simulation->step();
+      return world;
+    };
+    const auto clear = pour_over_floor(0.0, 0.01);
+    CHECK(clear->simulation->particles().size() == 40);
+    CHECK(clear->simulation->insertion_overlaps().particles == 0);
+    CHECK(clear->simulation->insertion_overlaps().first.empty());
+    // A layer whose spheres' centres lie 0 to 1 mm above the floor: nine in ten overlap it by more
+    // than 0.1 mm. (The plane is one-sided: a sphere wholly below it is lost to it, not inside.)
+    const auto into_floor = pour_over_floor(-1e-3, 2e-3);
+    const auto& inside = into_floor->simulation->insertion_overlaps();
+    CHECK(into_floor->simulation->particles().size() == 40);
+    CHECK(inside.particles >= 28);
+    CHECK(inside.particles <= 40);
+    CHECK(inside.first.find("into 'plane0'") != std::string::npos);
   }
 }

@@ -320,6 +320,14 @@ output: {progress: false, geometry_force_interval: 0.001}
                             .c_str()) == 0);
     CHECK(read_text(log).find("tilth: warning: end_time would take about") != std::string::npos);
     CHECK(YAML::LoadFile((dir / "o4" / "summary.yaml").string())["warnings"].IsSequence());
+    // Particles created inside a body are said (a region from 2 mm below the floor to 4 mm above
+    // it holds the 2 mm spheres' centres 0 to 2 mm above it).
+    REQUIRE(std::system((tilth_cli.string() + " run " + scene.string() +
+                         " --set particles.0.region.box.min=[-0.02,-0.02,-0.002] --set particles.0.region.box.max=[0.02,0.02,0.004] --out " +
+                         (dir / "o5").string() + " > " + log + " 2>&1")
+                            .c_str()) == 0);
+    CHECK(read_text(log).find("particles were created overlapping geometry by more than a tenth of their radius (the first: particle") !=
+          std::string::npos);
     // Help is help, not an unknown option.
     REQUIRE(std::system((tilth_cli.string() + " run --help > " + log + " 2>&1").c_str()) == 0);
     CHECK(read_text(log).find("--set key.path=value") != std::string::npos);

@@ -52,6 +52,13 @@ struct StopConditions {
   std::uint64_t check_interval = 100;
 };
 
+// Particles that sources created overlapping a geometry body by more than a tenth of their
+// radius: an insertion region that reaches into a wall. Such a sphere is pushed out at speed.
+struct InsertionOverlaps {
+  std::uint64_t particles = 0;
+  std::string first;  // "particle ID (radius R m) at (x, y, z) m, d m into 'body'"; empty when none
+};
+
 struct RunResult {
   std::string stop_reason;  // "end_time", "max_steps", "kinetic_energy", "max_speed"
   std::uint64_t steps = 0;
@@ -88,6 +95,8 @@ class Simulation {
 
   void add_source(std::shared_ptr<abi::ParticleSource> source, MaterialId material);
   [[nodiscard]] bool sources_finished() const;
+  // What the sources created inside geometry so far (the sources do not see the bodies).
+  [[nodiscard]] const InsertionOverlaps& insertion_overlaps() const;
   std::size_t add_particle(const Vec3& position, double radius, MaterialId material, const Vec3& velocity = Vec3::Zero());
 
   void add_observer(std::shared_ptr<Observer> observer);
@@ -132,6 +141,8 @@ class Simulation {
   // Throws unless source k's `made` particles (in the emit buffer) fit the buffer and have
   // finite positions and velocities and radii within the source's declared range.
   void check_emitted(std::size_t k, std::size_t made) const;
+  // Counts the particle in `slot`, just emitted, in insertion_overlaps() where it lies inside a body.
+  void count_insertion_overlap(std::size_t slot);
   // After set-up, a particle or source of `material` with radii from `smallest_radius` joins a
   // run: it needs a model for every material it can meet, and the time step, fixed at set-up
   // for the materials and the smallest radius present then, must hold for it (`what` names the
