@@ -25,6 +25,17 @@ ex::RunOptions quiet() {
   return options;
 }
 
+// A cohesive lump whose base spheres cannot roll (rolling friction soil-65Mn as high as the
+// sliding friction 0.4): it slides as a block near atan(0.4); tilted from 15 deg at 5 deg/s.
+ex::ParameterSet sliding_block() {
+  return ex::ParameterSet()
+      .set("steel_friction", 0.40)
+      .set("steel_rolling_friction", 0.40)
+      .set("surface_energy", 0.2)
+      .set("initial_angle", 15.0)
+      .set("tilt_rate", 5.0);
+}
+
 double value_of(const ex::ExperimentResult& result, const std::string& name) {
   const ex::Observable* o = result.record.find(name);
   REQUIRE_MESSAGE(o != nullptr, "missing observable " << name);
@@ -132,14 +143,7 @@ TEST_SUITE("experiments") {
     const auto out = std::filesystem::path(TILTH_TEST_BINARY_DIR) / "experiments_slope";
     ex::RunOptions options = quiet();
     options.output_directory = out;
-    const auto result = ex::run_experiment("slope-friction",
-                                           ex::ParameterSet()
-                                               .set("steel_friction", 0.40)
-                                               .set("steel_rolling_friction", 0.40)
-                                               .set("surface_energy", 0.2)
-                                               .set("initial_angle", 15.0)
-                                               .set("tilt_rate", 5.0),
-                                           1, options);
+    const auto result = ex::run_experiment("slope-friction", sliding_block(), 1, options);
     INFO(file_text(result));
     check_declared(result);
     const double limit = std::atan(0.40) * 180.0 / std::numbers::pi;  // 21.80 deg
@@ -176,14 +180,7 @@ TEST_SUITE("experiments") {
     };
     CHECK(noted(rolling));
     // The block that slides (the case above, rolling held) has no such note.
-    const auto sliding = ex::run_experiment("slope-friction",
-                                            ex::ParameterSet()
-                                                .set("steel_friction", 0.40)
-                                                .set("steel_rolling_friction", 0.40)
-                                                .set("surface_energy", 0.2)
-                                                .set("initial_angle", 15.0)
-                                                .set("tilt_rate", 5.0),
-                                            1, quiet());
+    const auto sliding = ex::run_experiment("slope-friction", sliding_block(), 1, quiet());
     CHECK_FALSE(noted(sliding));
   }
 
