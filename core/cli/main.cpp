@@ -104,10 +104,9 @@ int run_command(const std::vector<std::string>& args) {
     warnings.push_back("the run ended with no particles: none were created, or all left the domain (check the insertion regions, "
                        "the domain and the time step)");
   if (const auto& inside = simulation.insertion_overlaps(); inside.particles > 0)
-    warnings.push_back(fmt::format("{} particles were created overlapping geometry by more than a tenth of their radius (the first: {}): "
-                                   "an insertion region reaches into a body, and such spheres are pushed out at speed; keep the regions "
-                                   "clear of the geometry",
-                                   inside.particles, inside.first));
+    warnings.push_back(inside.summary() +
+                       ": an insertion region reaches into a body, and such spheres are pushed out at speed; keep the regions clear of "
+                       "the geometry");
   if (!simulation.sources_finished())
     warnings.push_back("a particle source had not created all its particles when the run stopped (its region full, or the run "
                        "shorter than the insertion): the particle count is short of the scene's");

@@ -161,18 +161,37 @@ constexpr auto absent_slot = std::numeric_limits<std::uint32_t>::max();
 // blown-up particle is seen at the rebuild check.
 inline double larger_or_nan(double worst, double x) { return x > worst || std::isnan(x) ? x : worst; }
 
+// The first of particle k's state vectors that is not finite ("position", "velocity" or
+// "angular velocity"), or nullptr when all are.
+const char* non_finite_state(const ParticleStore& p, std::size_t k) {
+  return !p.position[k].allFinite()           ? "position"
+         : !p.velocity[k].allFinite()         ? "velocity"
+         : !p.angular_velocity[k].allFinite() ? "angular velocity"
+                                              : nullptr;
+}
+
 // Throws if particle k's position or velocity is not finite: a run that has blown up (most
 // often a time step too large for its stiffest contact) must stop, not go on with NaN.
 void require_finite_particle(const ParticleStore& p, std::size_t k, std::uint64_t step, double time, double time_step) {
-  const char* what = !p.position[k].allFinite()           ? "position"
-                     : !p.velocity[k].allFinite()         ? "velocity"
-                     : !p.angular_velocity[k].allFinite() ? "angular velocity"
-                                                          : nullptr;
+  const char* what = non_finite_state(p, k);
   if (what == nullptr) return;
   const Vec3& value = what[0] == 'p' ? p.position[k] : what[0] == 'v' ? p.velocity[k] : p.angular_velocity[k];
   throw Error(fmt::format("particle {} has a non-finite {} ({}, {}, {}) at step {} (t = {} s): the run has blown up; "
                           "try a smaller time step (now {} s)",
                           p.id[k], what, value.x(), value.y(), value.z(), step, time, time_step));
+}
+
+// The contacts of a sphere (centre in the shape's frame, m) with a shape, found into `scratch`,
+// which grows once if the shape asks for more room; a shape that asks for more again is read no
+// further than what it was given.
+std::size_t find_surface_contacts(const abi::GeometryShape& shape, const Vec3& local_centre, double radius, double range,
+                                  std::vector<abi::SurfaceContact>& scratch) {
+  std::size_t count = shape.find_contacts(local_centre.data(), radius, range, scratch.data(), scratch.size());
+  if (count > scratch.size()) {
+    scratch.resize(count);
+    count = std::min(shape.find_contacts(local_centre.data(), radius, range, scratch.data(), scratch.size()), scratch.size());
+  }
+  return count;
 }
 
 void require_finite_state(const ParticleStore& p, std::uint64_t step, double time, double time_step) {
@@ -616,9 +635,7 @@ void Simulation::require_set_up_for_particles(bool finite_state) const {
   // through particles() is the cause to name when it also made the particle blow up.
   std::size_t blown_up = p.size();
   for (std::size_t k = 0; k < p.size(); ++k) {
-    if (finite_state && blown_up == p.size() &&
-        !(p.position[k].allFinite() && p.velocity[k].allFinite() && p.angular_velocity[k].allFinite()))
-      blown_up = k;
+    if (finite_state && blown_up == p.size() && non_finite_state(p, k) != nullptr) blown_up = k;
     const MaterialId material = p.material[k];
     if (material >= materials_.size())
       throw Error(fmt::format("particle {} at t = {} s has material id {}, out of range: changed through particles()", p.id[k], time_,
@@ -667,16 +684,18 @@ void Simulation::check_emitted(std::size_t k, std::size_t made) const {
 
 const InsertionOverlaps& Simulation::insertion_overlaps() const { return impl_->insertion_overlaps; }
 
+std::string InsertionOverlaps::summary() const {
+  if (particles == 0) return {};
+  return fmt::format("{} particles were created overlapping geometry by more than a tenth of their radius (the first: {})", particles,
+                     first);
+}
+
 void Simulation::count_insertion_overlap(std::size_t slot) {
   const ParticleStore& p = particles_;
   auto& scratch = impl_->surface_scratch.front();
   for (const GeometryBody& body : geometry_) {
     const Vec3 local = body.orientation.conjugate() * (p.position[slot] - body.position);
-    std::size_t count = body.shape->find_contacts(local.data(), p.radius[slot], 0.0, scratch.data(), scratch.size());
-    if (count > scratch.size()) {
-      scratch.resize(count);
-      count = std::min(body.shape->find_contacts(local.data(), p.radius[slot], 0.0, scratch.data(), scratch.size()), scratch.size());
-    }
+    const std::size_t count = find_surface_contacts(*body.shape, local, p.radius[slot], 0.0, scratch);
     double deepest = 0.0;
     for (std::size_t e = 0; e < count; ++e) deepest = std::max(deepest, scratch[e].overlap);
     if (!(deepest > 0.1 * p.radius[slot])) continue;
@@ -1211,13 +1230,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
         const std::size_t k = candidates[c];
         const Vec3 local = to_local * (p.position[k] - body.position);
         const double range = impl.range_by_type[wall_type(k, body)];
-        std::size_t count = body.shape->find_contacts(local.data(), p.radius[k], range, found.data(), found.size());
-        if (count > found.size()) {
-          found.resize(count);
-          count = body.shape->find_contacts(local.data(), p.radius[k], range, found.data(), found.size());
-          // A shape that asks for more room again is read no further than what it was given.
-          count = std::min(count, found.size());
-        }
+        const std::size_t count = find_surface_contacts(*body.shape, local, p.radius[k], range, found);
         for (std::size_t e = 0; e < count; ++e)
           found_here.push_back({{g, p.id[k], found[e].element, static_cast<std::uint32_t>(k)}, found[e]});
       }

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 
 #include <cmath>
 
@@ -121,5 +122,8 @@ TEST_SUITE("insertion") {
     CHECK(inside.particles >= 28);
     CHECK(inside.particles <= 40);
     CHECK(inside.first.find("into 'plane0'") != std::string::npos);
+    CHECK(inside.summary().starts_with(fmt::format("{} particles were created overlapping geometry", inside.particles)));
+    CHECK(inside.summary().find(inside.first) != std::string::npos);
+    CHECK(clear->simulation->insertion_overlaps().summary().empty());
   }
 }

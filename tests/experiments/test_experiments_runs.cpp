@@ -13,15 +13,35 @@
 #include <sstream>
 
 #include "support/contact_probe.hpp"
+#include "support/engine_fixtures.hpp"
+#include "tilth/insertion.hpp"
 #include "tilth/experiments/experiments.hpp"
 
 namespace ex = tilth::experiments;
 
 namespace {
 
+// The most spheres any phase's sources created inside the geometry (insertion_overlaps()):
+// each experiment keeps its insertion regions clear of its bodies.
+struct InsertionWatch : tilth::Observer {
+  std::uint64_t most_inside = 0;
+  std::uint64_t steps_seen = 0;  // > 0: the watch did watch
+  void on_step(const tilth::Simulation& simulation) override {
+    most_inside = std::max(most_inside, simulation.insertion_overlaps().particles);
+    ++steps_seen;
+  }
+};
+
 ex::RunOptions quiet() {
   ex::RunOptions options;
   options.plugins = tilth::testing::build_tree_plugins();
+  return options;
+}
+
+// quiet(), watched by `watch`.
+ex::RunOptions watched(const std::shared_ptr<InsertionWatch>& watch) {
+  ex::RunOptions options = quiet();
+  options.observers.push_back(watch);
   return options;
 }
 
@@ -74,7 +94,8 @@ TEST_SUITE("experiments") {
     // spheres deep rather than a pile; that is a condition of its own.)
     const auto out = std::filesystem::path(TILTH_TEST_BINARY_DIR) / "experiments_funnel";
     std::filesystem::remove_all(out);
-    ex::RunOptions options = quiet();
+    const auto watch = std::make_shared<InsertionWatch>();
+    ex::RunOptions options = watched(watch);
     options.output_directory = out;
     const auto result = ex::run_experiment(
         "repose-funnel", ex::ParameterSet().set("particles", 800.0).set("outlet_height", 0.03).set("generation_rate", 20000.0), 1, options);
@@ -100,14 +121,19 @@ TEST_SUITE("experiments") {
     CHECK(std::filesystem::file_size(out / "profile_fit.png") > 0);
     CHECK(result.record.model->seed == 1);
     CHECK(std::get<double>(*result.record.condition("particles")) == 800.0);
+    CHECK(watch->steps_seen > 0);
+    CHECK(watch->most_inside == 0);
   }
 
   TEST_CASE("rod-drop: the rod stops inside the bed; the same seed gives the same observables") {
     const ex::ParameterSet small = ex::ParameterSet().set("scale", 0.1);
     const auto parameters = ex::resolve_parameters("rod-drop", small);
     const double bed = parameters.number("bed_depth");
-    const auto first = ex::run_experiment(parameters, 7, quiet());
+    const auto watch = std::make_shared<InsertionWatch>();
+    const auto first = ex::run_experiment(parameters, 7, watched(watch));
     INFO(file_text(first));
+    CHECK(watch->steps_seen > 0);
+    CHECK(watch->most_inside == 0);
     check_declared(first);
     const double depth = value_of(first, "insertion_depth");
     CHECK(depth > 0.0);
@@ -141,15 +167,39 @@ TEST_SUITE("experiments") {
     // at this rate (the run's note), so the angle may lie a little above atan(0.4) and, as the
     // lump creeps before it slides, a little below.
     const auto out = std::filesystem::path(TILTH_TEST_BINARY_DIR) / "experiments_slope";
-    ex::RunOptions options = quiet();
+    const auto watch = std::make_shared<InsertionWatch>();
+    ex::RunOptions options = watched(watch);
     options.output_directory = out;
     const auto result = ex::run_experiment("slope-friction", sliding_block(), 1, options);
     INFO(file_text(result));
+    CHECK(watch->steps_seen > 0);
+    CHECK(watch->most_inside == 0);
     check_declared(result);
     const double limit = std::atan(0.40) * 180.0 / std::numbers::pi;  // 21.80 deg
     CHECK(value_of(result, "sliding_angle") == doctest::Approx(limit).epsilon(1.5 / limit));
     CHECK(value_of(result, "static_friction") == doctest::Approx(std::tan(value_of(result, "sliding_angle") * std::numbers::pi / 180.0)));
     CHECK(std::filesystem::file_size(out / "slope_trace.csv") > 0);
+  }
+
+  TEST_CASE("an experiment notes the spheres its insertion created inside its geometry") {
+    // The experiments keep their regions clear (the runs above); a region that reaches 1 mm into
+    // a floor stands for one that does not.
+    tilth::testing::SoilWorld world(tilth::testing::ModelUnderTest{"hertz_mindlin", {}}, 0.5, 0.5, 0.0);
+    world.add_plane(tilth::Vec3::Zero(), tilth::Vec3::UnitZ());
+    tilth::InsertionSettings pour;
+    pour.region.lower = tilth::Vec3(-0.01, -0.01, -1e-3);
+    pour.region.upper = tilth::Vec3(0.01, 0.01, 2e-3);
+    pour.sizes = tilth::SizeDistribution::fixed(1e-3);
+    pour.count = 40;
+    world.simulation->add_source(tilth::make_insertion(pour, 3), world.soil);
+    ex::ExperimentResult result;
+    ex::note_insertion_overlaps(*world.simulation, result);
+    CHECK(result.notes.empty());  // nothing created yet
+    world.simulation->step();
+    ex::note_insertion_overlaps(*world.simulation, result);
+    REQUIRE(result.notes.size() == 1);
+    CHECK(result.notes[0].starts_with(world.simulation->insertion_overlaps().summary()));
+    CHECK(result.notes[0].find("insertion region reached into its geometry") != std::string::npos);
   }
 
   TEST_CASE("each experiment's observables: an unknown name is refused, listing those it reports") {

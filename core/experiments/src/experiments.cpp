@@ -155,6 +155,14 @@ void attach_observers(Simulation& simulation, const RunOptions& options, const s
   for (const auto& observer : options.observers) simulation.add_observer(observer);
 }
 
+void note_insertion_overlaps(const Simulation& simulation, ExperimentResult& result) {
+  const InsertionOverlaps& inside = simulation.insertion_overlaps();
+  if (inside.particles == 0) return;
+  result.notes.push_back(inside.summary() +
+                         ": the experiment's insertion region reached into its geometry at these parameters; such spheres are pushed "
+                         "out at speed and disturb the sample");
+}
+
 Observable single(std::string name, double value, std::string unit) { return Observable{std::move(name), {value, not_measured, 1}, std::move(unit)}; }
 
 }  // namespace tilth::experiments

@@ -235,6 +235,7 @@ ExperimentResult run_funnel(const ResolvedParameters& p, std::uint64_t seed, con
     }
     if (stop_reason.empty() && sim.time() + 0.5 * sim.time_step() >= max_time) stop_reason = "max_time";
   }
+  note_insertion_overlaps(sim, result);
   const auto& particles = sim.particles();
   const std::size_t created = insertion.count;  // the source is finished unless max_time stopped it
   if (stop_reason == "max_time") {

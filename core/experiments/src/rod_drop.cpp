@@ -254,7 +254,9 @@ ExperimentResult run_rod(const ResolvedParameters& p, std::uint64_t seed, const 
   first.add_source(make_insertion(pour, seed), poured.soil.soil);
   attach_observers(first, options, "pour", std::nullopt, result);
   if (p.number("base_roughness") > 0.0) result.notes.push_back(poured.floor.note());
-  if (!settle(first, rest_speed, 0.05, settle_limit))
+  const bool poured_at_rest = settle(first, rest_speed, 0.05, settle_limit);
+  note_insertion_overlaps(first, result);
+  if (!poured_at_rest)
     result.notes.push_back(fmt::format("the poured bed was not at rest after max_settle_time = {} s (fastest sphere {:.3g} m/s)",
                                        settle_limit, first.particles().max_speed()));
   if (!first.sources_finished())

@@ -257,6 +257,7 @@ ExperimentResult run_slope(const ResolvedParameters& p, std::uint64_t seed, cons
   bool at_rest = settle(sim, settle_speed, creep, 0.02, settle_limit);
   if (!sim.sources_finished())
     throw Error(fmt::format("slope-friction: only {} of {} lump spheres could be created", free_particle_count(sim.particles()), count));
+  note_insertion_overlaps(sim, result);
 
   // Demould: the mould leaves the world (far above it, out of every sphere's reach).
   sim.geometry()[mould_geometry].position = Vec3(0.0, 0.0, 10.0 * reach);

@@ -57,6 +57,9 @@ struct StopConditions {
 struct InsertionOverlaps {
   std::uint64_t particles = 0;
   std::string first;  // "particle ID (radius R m) at (x, y, z) m, d m into 'body'"; empty when none
+  // "N particles were created overlapping geometry by more than a tenth of their radius (the
+  // first: ...)", for a warning or a note; empty when none.
+  [[nodiscard]] std::string summary() const;
 };
 
 struct RunResult {

@@ -289,7 +289,8 @@ OptimizeResult optimize_to_target(const PolynomialModel& model, const OptimizeOp
     result.solution_set_dimension = k_dims - 1;
   } else {
     result.target_at_range_end = true;
-    std::vector<SolutionPoint> probe = sample(std::max(options.samples, 4 * k_dims)).points;
+    // The sample drawn above serves when it asked for enough points (the draw is deterministic).
+    std::vector<SolutionPoint> probe = options.samples >= 4 * k_dims ? result.samples : sample(4 * k_dims).points;
     probe.push_back(result.choice);
     Eigen::MatrixXd spread(static_cast<Eigen::Index>(probe.size()), static_cast<Eigen::Index>(k));
     for (std::size_t i = 0; i < probe.size(); ++i)

@@ -130,6 +130,10 @@ struct ExperimentDefinition {
 // options' observers, as asked.
 void attach_observers(Simulation& simulation, const RunOptions& options, const std::string& phase, std::optional<double> end_time,
                       ExperimentResult& result);
+// Notes the spheres the simulation's sources created inside its geometry (insertion_overlaps()),
+// if any: the experiment's insertion region reached into a body at these parameters, and such
+// spheres are pushed out at speed. Call once a phase's sources have finished.
+void note_insertion_overlaps(const Simulation& simulation, ExperimentResult& result);
 // An observable with one value (sd not estimated, n = 1).
 [[nodiscard]] Observable single(std::string name, double value, std::string unit);
 
