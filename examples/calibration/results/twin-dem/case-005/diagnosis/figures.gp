@@ -1,4 +1,4 @@
-set terminal svg size 900,576 font "sans,11"
+set terminal svg size 900,576 noenhanced font "sans,11"
 set style data histograms
 set style histogram clustered gap 1
 set style fill solid 0.8 border -1
@@ -11,7 +11,7 @@ set ylabel "z"
 set xtics rotate by -40 left
 set arrow from graph 0, first 2 to graph 1, first 2 nohead dt 2 lc rgb "gray"
 set arrow from graph 0, first -2 to graph 1, first -2 nohead dt 2 lc rgb "gray"
-plot "residuals.dat" using 2:xtic(1) title "baseline" lc rgb "#c0392b", "" using 3 title "stiffness" lc rgb "#2471a3"
+plot "residuals.dat" using 2:xtic(1) title "baseline" lc rgb "#c0392b", "" using 3 title "base-roughness+stiffness" lc rgb "#2471a3"
 unset arrow
 
 set output "ranking.svg"

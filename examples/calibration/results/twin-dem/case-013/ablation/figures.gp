@@ -1,4 +1,4 @@
-set terminal svg size 900,444 font "sans,11"
+set terminal svg size 900,444 noenhanced font "sans,11"
 set style data histograms
 set style histogram clustered gap 1
 set style fill solid 0.8 border -1
