@@ -85,12 +85,23 @@ int run_command(const std::vector<std::string>& args) {
                                    "rayleigh_fraction, or a step of about {:.3g} s",
                                    simulation.time_step(), simulation.smallest_rayleigh_time(),
                                    0.19 * simulation.smallest_rayleigh_time()));
-  // A step count no run finishes is most often a unit slip (density in g/cm^3, a modulus in MPa).
-  constexpr double absurd_steps = 1e9;
+  // A step count no run finishes is most often a unit slip (density in g/cm^3, a modulus in MPa):
+  // warned of from 1e9 steps, refused from 1e12 (days of computing even for one sphere) unless
+  // max_steps caps the run; a step longer than end_time, the other way round, runs no step.
+  constexpr double absurd_steps = 1e9, refused_steps = 1e12;
   if (const auto end_time = scene.stop.end_time; end_time) {
     const double needed = *end_time / simulation.time_step();
-    const bool capped = scene.stop.max_steps && static_cast<double>(*scene.stop.max_steps) <= absurd_steps;
-    if (needed > absurd_steps && !capped)
+    const auto capped_at = [&](double limit) { return scene.stop.max_steps && static_cast<double>(*scene.stop.max_steps) <= limit; };
+    if (needed < 0.5)
+      throw tilth::Error(fmt::format("{}: stop.end_time = {:.4g} s is shorter than the time step {:.4g} s: the run would take no step; "
+                                     "check the materials' units (density in kg/m^3, shear modulus in Pa) and time_step",
+                                     scene_file, *end_time, simulation.time_step()));
+    if (needed > refused_steps && !capped_at(refused_steps))
+      throw tilth::Error(fmt::format("{}: stop.end_time would take about {:.3g} steps (end_time {:.4g} s / time step {:.4g} s), more "
+                                     "than {:.0e}: check the materials' units (density in kg/m^3, shear modulus in Pa) and the "
+                                     "smallest radius, or set stop.max_steps if the run is meant to be that long",
+                                     scene_file, needed, *end_time, simulation.time_step(), refused_steps));
+    if (needed > absurd_steps && !capped_at(absurd_steps))
       warnings.push_back(fmt::format("end_time would take about {:.3g} steps (end_time {:.4g} s / time step {:.4g} s), unless a rest "
                                      "criterion stops the run first: check the materials' units (density in kg/m^3, shear modulus in "
                                      "Pa) and the smallest radius",
@@ -175,6 +186,10 @@ int main(int argc, char** argv) {
     if (args[0] == "experiment") return experiment_command(rest);
 #endif
     return usage_error(fmt::format("unknown command '{}'", args[0]));
+  } catch (const std::filesystem::filesystem_error& error) {
+    // An output folder that cannot be made or written: the path and the reason, not the library's text.
+    fmt::print(stderr, "tilth: error: cannot write '{}': {}\n", error.path1().string(), error.code().message());
+    return 1;
   } catch (const std::exception& error) {
     fmt::print(stderr, "tilth: error: {}\n", error.what());
     return 1;

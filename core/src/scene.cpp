@@ -120,7 +120,8 @@ class Reader {
     } catch (const YAML::Exception&) {
       fail(fmt::format("expected a number, got '{}'", node_.Scalar()));
     }
-    if (!std::isfinite(value) || value < low || value > high)
+    if (!std::isfinite(value)) fail(fmt::format("expected a finite number, got {}", node_.Scalar()));
+    if (value < low || value > high)
       fail(fmt::format("expected a number {}, got {}", range_text != nullptr ? range_text : fmt::format("in [{}, {}]", low, high), node_.Scalar()));
     return value;
   }
@@ -139,7 +140,7 @@ class Reader {
     return value;
   }
   [[nodiscard]] std::uint64_t as_count() const {
-    const double value = as_number(0.0, 1e15, ">= 0");
+    const double value = as_number(0.0, 1e15, "in [0, 1e15]");
     if (value != std::floor(value)) fail(fmt::format("expected a whole number, got {}", node_.Scalar()));
     return static_cast<std::uint64_t>(value);
   }
@@ -202,6 +203,15 @@ std::string named_parameter(const std::string& message) {
   if (begin == std::string::npos) return "";
   const auto end = message.find('\'', begin + marker.size());
   return end == std::string::npos ? "" : message.substr(begin + marker.size(), end - begin - marker.size());
+}
+
+// Fails at the parameter a plugin's (or a built-in shape's) error names, where the entry gives
+// it (its line, or its --set); else at the entry's `parameters:` mapping; else at `fallback`.
+[[noreturn]] void fail_at_parameter(Reader& entry, const Reader& fallback, const std::string& message) {
+  if (!entry.has("parameters")) fallback.fail(message);
+  Reader listed = entry.child("parameters");
+  if (const std::string key = named_parameter(message); !key.empty() && listed.has(key)) listed.child(key).fail(message);
+  listed.fail(message);
 }
 
 // Applies one `a.b.0.c=value` override to the tree; returns the key path it set, as the readers
@@ -283,7 +293,8 @@ std::string apply_override(YAML::Node root, const std::string& assignment) {
   return set_path;
 }
 
-// Reads a `parameters:` mapping into the ABI form: numbers, booleans (as 0/1) and texts.
+// Reads a `parameters:` mapping into the ABI form: numbers and texts, true and false as the
+// texts "true" and "false" (so that a model asking for a number refuses them by name).
 Parameters read_parameters(std::optional<Reader> reader, const fs::path& base) {
   Parameters parameters;
   if (!reader) return parameters;
@@ -294,7 +305,7 @@ Parameters read_parameters(std::optional<Reader> reader, const fs::path& base) {
     if (YAML::convert<double>::decode(value.node(), number)) {
       parameters.set(key, number);
     } else if (YAML::convert<bool>::decode(value.node(), flag)) {
-      parameters.set(key, flag ? 1.0 : 0.0);
+      parameters.set(key, std::string(flag ? "true" : "false"));
     } else {
       std::string text = value.as_text();
       // File names are relative to the scene file.
@@ -336,6 +347,7 @@ RigidBodyDynamics read_dynamics(Reader reader) {
 
 InsertionRegion read_region(Reader reader) {
   InsertionRegion region;
+  if (reader.has("box") && reader.has("cylinder")) reader.fail("give one of 'box' or 'cylinder', not both");
   if (reader.has("box")) {
     Reader box = reader.child("box");
     region.shape = InsertionRegion::Shape::box;
@@ -464,11 +476,7 @@ Scene read_scene(YAML::Node root, const std::string& name, const fs::path& base,
     } catch (const PluginError& error) {
       model.fail(error.what());
     } catch (const Error& error) {
-      if (!entry.has("parameters")) model.fail(error.what());
-      Reader listed = entry.child("parameters");
-      // Point at the parameter the model names (its line, or its --set), where it is given.
-      if (const std::string key = named_parameter(error.what()); !key.empty() && listed.has(key)) listed.child(key).fail(error.what());
-      listed.fail(error.what());
+      fail_at_parameter(entry, model, error.what());
     }
     entry.finish("materials, model, parameters");
   }
@@ -490,7 +498,7 @@ Scene read_scene(YAML::Node root, const std::string& name, const fs::path& base,
       } catch (const PluginError& error) {
         kind.fail(error.what());
       } catch (const Error& error) {
-        (entry.has("parameters") ? entry.child("parameters") : kind).fail(error.what());
+        fail_at_parameter(entry, kind, error.what());
       }
       for (const auto& existing : simulation.geometry())
         if (existing.name == body.name) entry.child("name").fail(fmt::format("geometry '{}' is defined twice", body.name));
@@ -499,10 +507,26 @@ Scene read_scene(YAML::Node root, const std::string& name, const fs::path& base,
     }
   }
 
+  // Without particles there is nothing to step: said at the key (the set-up would say it without a line).
+  if (!top.has("particles")) top.fail("no 'particles': a scene needs at least one particle source");
   if (auto section = top.optional("particles")) {
+    if (section->items().empty()) section->fail("no particle source is given: a scene needs at least one");
     std::uint64_t source_index = 0;
+    std::vector<MaterialId> particle_materials;
     for (auto& entry : section->items()) {
-      const MaterialId material = material_of(entry.child("material"));
+      Reader material_key = entry.child("material");
+      const MaterialId material = material_of(material_key);
+      // Every pair of materials that can touch needs an interaction: said here, at the particles'
+      // material, rather than by the set-up without a line.
+      auto require_interaction = [&](MaterialId other, const std::string& touching) {
+        if (!pairs_given.contains(std::pair<MaterialId, MaterialId>(std::minmax(material, other))))
+          material_key.fail(fmt::format("no interaction is defined between materials '{}' and '{}' ({}): add one under interactions",
+                                        simulation.materials()[material].name, simulation.materials()[other].name, touching));
+      };
+      require_interaction(material, "these particles touch one another");
+      for (const MaterialId other : particle_materials) require_interaction(other, "another source's particles");
+      for (const GeometryBody& body : simulation.geometry()) require_interaction(body.material, fmt::format("geometry '{}'", body.name));
+      particle_materials.push_back(material);
       // Each source draws from its own stream, derived from the scene seed.
       const std::uint64_t seed = scene.seed * 0x9E3779B97F4A7C15ULL + (++source_index);
       if (entry.has("kind")) {
@@ -510,8 +534,10 @@ Scene read_scene(YAML::Node root, const std::string& name, const fs::path& base,
         const Parameters parameters = read_parameters(entry.optional("parameters"), base);
         try {
           simulation.add_source(host->create_particle_source(kind.as_text(), parameters, seed), material);
-        } catch (const Error& error) {
+        } catch (const PluginError& error) {
           kind.fail(error.what());
+        } catch (const Error& error) {
+          fail_at_parameter(entry, kind, error.what());
         }
         entry.finish("kind, material, parameters");
         continue;
@@ -565,16 +591,24 @@ Scene read_scene(YAML::Node root, const std::string& name, const fs::path& base,
 }  // namespace
 
 Scene load_scene_text(const std::string& yaml, const std::string& name, const fs::path& base, const SceneOptions& options) {
-  YAML::Node root;
+  std::vector<YAML::Node> documents;
   try {
-    root = YAML::Load(yaml);
+    documents = YAML::LoadAll(yaml);
   } catch (const YAML::Exception& error) {
     throw SceneError(fmt::format("{}:{}:{}: not valid YAML: {}", name, error.mark.line + 1, error.mark.column + 1, error.msg));
   }
-  return read_scene(root, name, base, options);
+  // A second document (after `---`) would be ignored without a word.
+  if (documents.size() > 1) {
+    const int line = documents[1].Mark().line;
+    throw SceneError(fmt::format("{}{}: a second YAML document (after '---'): a scene file holds one", name,
+                                 line >= 0 ? fmt::format(":{}", line + 1) : ""));
+  }
+  return read_scene(documents.empty() ? YAML::Node() : documents.front(), name, base, options);
 }
 
 Scene load_scene(const fs::path& file, const SceneOptions& options) {
+  std::error_code error;
+  if (fs::is_directory(file, error)) throw SceneError(fmt::format("{}: is a folder, not a scene file", file.string()));
   std::ifstream in(file);
   if (!in) throw SceneError(fmt::format("{}: cannot open the scene file", file.string()));
   std::stringstream text;

@@ -629,8 +629,8 @@ const BuiltinShapeFactory cylinder_factory{
     [](plugin::ParameterReader& p) {
       const double radius = p.number("radius", 0.0, huge);
       const double height = p.number("height", 0.0, huge);
-      const bool bottom = p.number_or("bottom", 0.0, 0.0, 1.0) != 0.0;
-      return make_cylinder(radius, height, bottom, p.number_or("top", 0.0, 0.0, 1.0) != 0.0);
+      const bool bottom = p.flag_or("bottom", false);
+      return make_cylinder(radius, height, bottom, p.flag_or("top", false));
     }};
 const BuiltinShapeFactory cone_factory{
     "cone", "cone frustum about +z (a funnel when bottom_radius < top_radius)", "bottom_radius, top_radius, height",

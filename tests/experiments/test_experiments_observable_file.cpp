@@ -211,6 +211,14 @@ records:
     e = error_of("source: physical\nrecords:\n  - experiment: rod-drop\n    observables: {a: {value: 1, sd: null, n: 1, unit: m}\n");
     CHECK(e.key().empty());
     CHECK(std::string(e.what()).find("bad.yaml:") == 0);
+
+    // A second document would be ignored; an empty file has no position and no key to name.
+    e = error_of(std::string(good_physical) + "---\nsource: simulation\n");
+    CHECK(std::string(e.what()).find("bad.yaml:") == 0);
+    CHECK(std::string(e.what()).find("a second YAML document") != std::string::npos);
+    e = error_of("");
+    CHECK(std::string(e.what()) == "bad.yaml: (top level): the file is empty");
+    CHECK_THROWS_WITH_AS((void)ex::read_observable_file(TILTH_TEST_BINARY_DIR), doctest::Contains("is a folder, not an observable file"), tilth::Error);
   }
 
   TEST_CASE("a key given twice in a mapping is an error at its second line, not one value silently kept") {

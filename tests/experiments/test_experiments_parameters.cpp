@@ -83,6 +83,9 @@ TEST_SUITE("experiments") {
     CHECK_THROWS_WITH_AS(resolve("pile-of-sand"), doctest::Contains("the experiments are: repose-funnel, rod-drop, slope-friction"),
                          tilth::Error);
     CHECK_THROWS_WITH_AS(ex::ParameterSet().assign("no_equals_sign"), doctest::Contains("expected key=value"), ex::ParameterError);
+    // A key given twice (--set k=1 --set k=2) is a slip, not an override.
+    CHECK_THROWS_WITH_AS(ex::ParameterSet().assign("soil_friction=99").assign("soil_friction=0.5"),
+                         doctest::Contains("'soil_friction=0.5': soil_friction is given twice"), ex::ParameterError);
   }
 
   TEST_CASE("a value out of range names the key and the valid range") {

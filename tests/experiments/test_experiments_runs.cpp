@@ -361,12 +361,29 @@ output: {progress: false, geometry_force_interval: 0.001}
     const YAML::Node unstable = YAML::LoadFile((dir / "o3" / "summary.yaml").string());
     REQUIRE(unstable["warnings"].IsSequence());
     CHECK(unstable["warnings"][0].as<std::string>().find("unstable") != std::string::npos);
-    // An end time no run reaches is said (here the speed criterion ends it at the first check).
-    REQUIRE(std::system((tilth_cli.string() + " run " + scene.string() + " --set stop.end_time=1e9 --set stop.max_speed=1e6 --out " +
+    // An end time no run reaches is said (here the speed criterion ends it at the first check):
+    // 1e4 s is about 6e9 steps of 1.7e-6 s.
+    REQUIRE(std::system((tilth_cli.string() + " run " + scene.string() + " --set stop.end_time=1e4 --set stop.max_speed=1e6 --out " +
                          (dir / "o4").string() + " > " + log + " 2>&1")
                             .c_str()) == 0);
     CHECK(read_text(log).find("tilth: warning: end_time would take about") != std::string::npos);
     CHECK(YAML::LoadFile((dir / "o4" / "summary.yaml").string())["warnings"].IsSequence());
+    // Beyond 1e12 steps (6e14 here) it is refused, unless max_steps caps the run; an end time
+    // shorter than one step is refused too (the run would take none).
+    auto runs = [&](const std::string& options) {
+      return std::system((tilth_cli.string() + " run " + scene.string() + " " + options + " > " + log + " 2>&1").c_str()) == 0;
+    };
+    CHECK_FALSE(runs("--set stop.end_time=1e9 --set stop.max_speed=1e6 --out " + (dir / "o6").string()));
+    CHECK(read_text(log).find("names.yaml: stop.end_time would take about 5.") != std::string::npos);
+    CHECK(read_text(log).find("or set stop.max_steps") != std::string::npos);
+    CHECK(runs("--set stop.end_time=1e9 --set stop.max_steps=100 --out " + (dir / "o6").string()));
+    CHECK_FALSE(runs("--set stop.end_time=1e-9 --out " + (dir / "o7").string()));
+    CHECK(read_text(log).find("stop.end_time = 1e-09 s is shorter than the time step") != std::string::npos);
+    // An output folder that cannot be made, and a folder given as the scene, are named plainly.
+    CHECK_FALSE(runs("--out /proc/tilth-test-no-such-folder"));
+    CHECK(read_text(log).find("tilth: error: cannot write '/proc/tilth-test-no-such-folder': ") != std::string::npos);
+    CHECK(std::system((tilth_cli.string() + " run " + dir.string() + " --out " + (dir / "o8").string() + " > " + log + " 2>&1").c_str()) != 0);
+    CHECK(read_text(log).find("is a folder, not a scene file") != std::string::npos);
     // Particles created inside a body are said (a region from 2 mm below the floor to 4 mm above
     // it holds the 2 mm spheres' centres 0 to 2 mm above it).
     REQUIRE(std::system((tilth_cli.string() + " run " + scene.string() +

@@ -87,15 +87,13 @@ class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
 
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& what) const {
-    const YAML::Mark mark = node.Mark();
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& what) const { fail_at(node.Mark(), key, what); }
+  // "FILE:LINE:COLUMN: KEY: what"; without the position where there is none (a null mark), and
+  // "(top level)" for the key where it is the whole file's.
+  [[noreturn]] void fail_at(const YAML::Mark& mark, const std::string& key, const std::string& what) const {
     const int line = mark.line >= 0 ? mark.line + 1 : 0;
     const std::string where = line > 0 ? fmt::format("{}:{}:{}", file_, line, mark.column + 1) : file_;
     throw ObservableFileError(fmt::format("{}: {}: {}", where, key.empty() ? "(top level)" : key, what), file_, line, key);
-  }
-  [[noreturn]] void fail_at(const YAML::Mark& mark, const std::string& key, const std::string& what) const {
-    const int line = mark.line >= 0 ? mark.line + 1 : 0;
-    throw ObservableFileError(fmt::format("{}:{}:{}: {}: {}", file_, line, mark.column + 1, key, what), file_, line, key);
   }
 
   void require_map(const YAML::Node& node, const std::string& key) const {
@@ -233,7 +231,7 @@ class Reader {
   }
 
   ObservableFile file(const YAML::Node& root) const {
-    if (!root || root.IsNull()) fail_at(YAML::Mark(), "", "the file is empty");
+    if (!root || root.IsNull()) fail_at(YAML::Mark::null_mark(), "", "the file is empty");
     check_keys(root, "", {"source", "description", "records"}, {"source", "records"});
     ObservableFile out;
     out.source = text(root["source"], "source");
@@ -293,7 +291,14 @@ const Value* ObservableRecord::condition(std::string_view key) const {
 ObservableFile parse_observable_file(const std::string& text, const std::string& name) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    // A second document (after `---`) would be ignored without a word.
+    if (documents.size() > 1) {
+      const int line = documents[1].Mark().line >= 0 ? documents[1].Mark().line + 1 : 0;
+      throw ObservableFileError(fmt::format("{}:{}: (structure): a second YAML document (after '---'): an observable file holds one", name, line),
+                                name, line, "");
+    }
+    if (!documents.empty()) root = documents.front();
   } catch (const YAML::Exception& error) {
     const int line = error.mark.line >= 0 ? error.mark.line + 1 : 0;
     throw ObservableFileError(fmt::format("{}:{}:{}: (syntax): {}", name, line, error.mark.column + 1, error.msg), name, line, "");
@@ -307,6 +312,8 @@ ObservableFile parse_observable_file(const std::string& text, const std::string&
 }
 
 ObservableFile read_observable_file(const std::filesystem::path& file) {
+  std::error_code error;
+  if (std::filesystem::is_directory(file, error)) throw Error(fmt::format("'{}' is a folder, not an observable file", file.string()));
   std::ifstream in(file);
   if (!in) throw Error(fmt::format("cannot read observable file '{}'", file.string()));
   std::ostringstream text;

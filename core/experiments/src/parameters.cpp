@@ -136,7 +136,10 @@ ParameterSet& ParameterSet::assign(const std::string& assignment) {
   const auto equals = assignment.find('=');
   if (equals == std::string::npos || equals == 0)
     throw ParameterError(fmt::format("'{}' is not a parameter assignment: expected key=value", assignment));
-  return set(assignment.substr(0, equals), assignment.substr(equals + 1));
+  const std::string key = assignment.substr(0, equals);
+  // The later one would win without a word: most often a slip in a long command line.
+  if (contains(key)) throw ParameterError(fmt::format("'{}': {} is given twice", assignment, key));
+  return set(key, assignment.substr(equals + 1));
 }
 
 ResolvedParameters::ResolvedParameters(std::string experiment, std::vector<ParameterSpec> specs)
@@ -242,7 +245,9 @@ std::vector<std::pair<std::string, Value>> ResolvedParameters::conditions() cons
 ResolvedParameters resolve_against(const std::string& experiment, const std::vector<ParameterSpec>& specs, const ParameterSet& requested) {
   ResolvedParameters resolved(experiment, specs);
   for (const auto& [key, value] : requested.values()) {
-    const auto known = std::find_if(specs.begin(), specs.end(), [&](const ParameterSpec& s) { return s.key == key; });
+    // A named copy to capture: clang 14 (clang-tidy's) cannot capture a structured binding.
+    const std::string& name = key;
+    const auto known = std::find_if(specs.begin(), specs.end(), [&](const ParameterSpec& s) { return s.key == name; });
     if (known == specs.end()) {
       std::string closest;
       std::size_t best = std::numeric_limits<std::size_t>::max();

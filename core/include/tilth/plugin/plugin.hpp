@@ -60,15 +60,40 @@ class ParameterReader {
   // A required number, checked against [low, high] (use infinities for open ends).
   double number(std::string_view name, double low, double high) {
     const long k = find_number(name);
-    if (k < 0) throw ParameterError("missing parameter '" + std::string(name) + "'");
+    if (k < 0) {
+      refuse_text_for_number(name);
+      throw ParameterError("missing parameter '" + std::string(name) + "'");
+    }
     used_[static_cast<std::size_t>(k)] = true;
     return checked(name, list_.numbers[k].value, low, high);
   }
   double number_or(std::string_view name, double fallback, double low, double high) {
     const long k = find_number(name);
-    if (k < 0) return fallback;
+    if (k < 0) {
+      refuse_text_for_number(name);
+      return fallback;
+    }
     used_[static_cast<std::size_t>(k)] = true;
     return checked(name, list_.numbers[k].value, low, high);
+  }
+  // A yes/no parameter: the text "true" or "false" (a scene's true and false arrive so), or the
+  // number 1 or 0; `fallback` when absent.
+  bool flag_or(std::string_view name, bool fallback) {
+    if (const long k = find_number(name); k >= 0) {
+      used_[static_cast<std::size_t>(k)] = true;
+      const double value = list_.numbers[k].value;
+      if (value == 0.0 || value == 1.0) return value == 1.0;
+      char shown[64];
+      std::snprintf(shown, sizeof shown, "%.6g", value);
+      throw ParameterError("parameter '" + std::string(name) + "': expected true or false, got " + shown);
+    }
+    if (const long k = find_text(name); k >= 0) {
+      used_[list_.number_count + static_cast<std::size_t>(k)] = true;
+      const std::string_view value = list_.texts[k].value;
+      if (value == "true" || value == "false") return value == "true";
+      throw ParameterError("parameter '" + std::string(name) + "': expected true or false, got '" + std::string(value) + "'");
+    }
+    return fallback;
   }
   std::string text(std::string_view name) {
     const long k = find_text(name);
@@ -85,6 +110,11 @@ class ParameterReader {
   }
 
  private:
+  // A number asked for but given as a text (a word, or true/false): say so, not "missing".
+  void refuse_text_for_number(std::string_view name) const {
+    if (const long k = find_text(name); k >= 0)
+      throw ParameterError("parameter '" + std::string(name) + "': expected a number, got '" + std::string(list_.texts[k].value) + "'");
+  }
   static std::string unknown(const char* name, std::string_view accepted) {
     return "unknown parameter '" + std::string(name) + "' (accepted: " + std::string(accepted) + ")";
   }

@@ -77,7 +77,7 @@ class ParameterSet {
   ParameterSet& set(const std::string& key, std::string value);
   ParameterSet& set(const std::string& key, const char* value) { return set(key, std::string(value)); }
   // "key=value" (as after --set); the value stays text until it is resolved. Throws
-  // ParameterError when there is no '=' or no key.
+  // ParameterError when there is no '=' or no key, or the key is already given.
   ParameterSet& assign(const std::string& assignment);
   [[nodiscard]] bool contains(const std::string& key) const { return values_.count(key) != 0; }
   [[nodiscard]] const std::map<std::string, Value>& values() const { return values_; }
