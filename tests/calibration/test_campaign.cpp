@@ -154,6 +154,26 @@ fs::path variant(const std::string& name, const std::string& from, const std::st
   return file;
 }
 
+// "LINE:COLUMN" (1-based) of `value` where it first follows `before` in `file`: where a message
+// about the value should point.
+std::string position_of(const fs::path& file, const std::string& before, const std::string& value) {
+  const std::string text = read_text_file(file);
+  const auto found = text.find(before + value);
+  REQUIRE_MESSAGE(found != std::string::npos, (before + value));
+  const auto at = static_cast<std::ptrdiff_t>(found + before.size());
+  const auto line_start = std::find(std::make_reverse_iterator(text.begin() + at), text.rend(), '\n').base();
+  return fmt::format("{}:{}", std::count(text.begin(), text.begin() + at, '\n') + 1, text.begin() + at - line_start + 1);
+}
+
+// An output folder whose run store is a folder: the campaign stops right after reading its
+// inputs (and printing its notes), before anything is simulated.
+fs::path blocked_output(const std::string& name) {
+  const fs::path out = work / "bad" / name;
+  fs::remove_all(out);
+  fs::create_directories(out / "runs.sqlite");
+  return out;
+}
+
 }  // namespace
 
 TEST_SUITE("campaign") {
@@ -174,7 +194,7 @@ TEST_SUITE("campaign") {
     const auto runs = stored_runs(dir / "runs.sqlite");
     CHECK(runs.size() == 34);
     CHECK(count_status(runs, "done") == 34);
-    for (const auto& [key, r] : runs) CHECK_MESSAGE(r.second == 1, key);
+    for (const auto& entry : runs) CHECK_MESSAGE(entry.second.second == 1, entry.first);  // (no structured binding: doctest captures it)
     // Each run names the build that made it: tilth's version, compiler, build type, commit.
     const auto builds = stored_builds(dir / "runs.sqlite");
     CHECK(builds.size() == 34);
@@ -281,7 +301,8 @@ TEST_SUITE("campaign") {
       }
     }
     int failed = 0;
-    for (const auto& [key, run] : stored_runs(cut / "runs.sqlite")) {
+    for (const auto& [stored_key, run] : stored_runs(cut / "runs.sqlite")) {
+      const std::string& key = stored_key;  // a named copy: doctest's macros capture it
       failed += run.first == "failed";
       CHECK_MESSAGE(run.second == 1, key);  // the failed step not rerun, nothing run twice
     }
@@ -531,6 +552,117 @@ records:
     CHECK_MESSAGE(full.err.find("--full chooses the embedded paper-scale campaign") != std::string::npos, full.err);
     CHECK_FALSE(fs::exists(full_out / "runs.sqlite"));
   }
+
+  TEST_CASE("a value out of its range is pointed at, not the mapping that holds it") {
+    // Block style, so that the target's mapping and its sd are on different lines.
+    for (const std::string sd : {"-1.0", "0"}) {
+      CAPTURE(sd);
+      const fs::path file = variant("target_sd", "target: {experiment: repose-funnel, observable: repose_angle, sd: 1.0}",
+                                    "target:\n  experiment: repose-funnel\n  observable: repose_angle\n  sd: " + sd);
+      const Result r = calibrate({"run", file.string(), "--out", blocked_output("target_sd").string(), "--quiet"}, work / "target_sd.log");
+      CHECK(r.status == 1);
+      const std::string expected = fmt::format("{}:{}: target.sd: must be > 0", file.string(), position_of(file, "sd: ", sd));
+      CHECK_MESSAGE(r.err.find(expected) != std::string::npos, (expected + "\n" + r.err));
+    }
+    // A factor's levels the wrong way round: the high level is pointed at.
+    const fs::path file = variant("levels_reversed", "{symbol: E, parameter: steel_friction, low: 0.3, high: 0.9}",
+                                  "{symbol: E, parameter: steel_friction, low: 0.9, high: 0.3}");
+    const Result r = calibrate({"run", file.string(), "--out", blocked_output("levels_reversed").string(), "--quiet"},
+                               work / "levels_reversed.log");
+    CHECK(r.status == 1);
+    const std::string expected =
+        fmt::format("{}:{}: factors[1].high: must be above low (0.9)", file.string(), position_of(file, "low: 0.9, high: ", "0.3"));
+    CHECK_MESSAGE(r.err.find(expected) != std::string::npos, (expected + "\n" + r.err));
+    // A diagnosis suite is read the same way: its checks of one key point at that key's value.
+    const std::string tiny_suite = read_text_file(fs::path(TILTH_CAMPAIGN_TEST_DATA) / "diagnosis_dem_tiny.yaml");
+    const auto suite_variant = [&](const std::string& name, const std::string& from, const std::string& to) {
+      std::string text = tiny_suite;
+      const auto at = text.find(from);
+      REQUIRE_MESSAGE(at != std::string::npos, from);
+      const fs::path suite = work / "inputs" / (name + ".yaml");
+      tilth::calibration::write_text_file(suite, text.replace(at, from.size(), to));
+      return suite;
+    };
+    const fs::path measurements = fs::path(TILTH_CAMPAIGN_TEST_DATA) / "../../../examples/calibration/campaigns/paper_measurements.yaml";
+    const struct {
+      const char* name;
+      std::string from, to, key, value, what;
+    } suite_cases[] = {
+        {"suite_parameter", "  - {parameter: steel_friction, low: 0.3, high: 0.9}", "  - low: 0.3\n    high: 0.9\n    parameter: steel_fricton",
+         "calibration[0].parameter", "steel_fricton", "'steel_fricton' is not a parameter of repose-funnel"},
+        {"suite_observables", "observables: [sliding_angle]", "observables: sliding_angle", "groups[1].observables", "sliding_angle",
+         "must be a non-empty list"},
+    };
+    for (const auto& c : suite_cases) {
+      CAPTURE(c.name);
+      const fs::path suite = suite_variant(c.name, c.from, c.to);
+      const fs::path out = work / "bad" / c.name;
+      fs::remove_all(out);
+      const Result d = calibrate({"diagnose", measurements.string(), "--suite", suite.string(), "--out", out.string(), "--quiet"},
+                                 work / (std::string(c.name) + ".log"));
+      CHECK(d.status == 1);
+      const std::string where = fmt::format("{}:{}: {}: {}", suite.string(), position_of(suite, c.to.substr(0, c.to.size() - c.value.size()), c.value),
+                                            c.key, c.what);
+      CHECK_MESSAGE(d.err.find(where) != std::string::npos, (where + "\n" + d.err));
+    }
+  }
+
+  TEST_CASE("a measurement record of an unknown experiment is refused, naming the measurement file, the line and the name") {
+    const fs::path measurements = work / "inputs" / "misspelt_experiment_measured.yaml";
+    fs::create_directories(measurements.parent_path());
+    tilth::calibration::write_text_file(measurements, R"(source: physical
+records:
+  - experiment: repose-funnel
+    observables:
+      repose_angle: {value: 36.03, sd: null, n: 5, unit: deg}
+  - experiment: rod-dropp
+    observables:
+      insertion_depth: {value: 0.01931, sd: null, n: 8, unit: m}
+)");
+    const fs::path file = variant("misspelt_experiment", "measurements: ../../../examples/calibration/campaigns/paper_measurements.yaml",
+                                  "measurements: " + measurements.string());
+    const Result r = calibrate({"run", file.string(), "--out", blocked_output("misspelt_experiment").string(), "--quiet"},
+                               work / "misspelt_experiment.log");
+    CHECK(r.status == 1);
+    CHECK_MESSAGE(r.err.find(file.string() + ":") != std::string::npos, r.err);
+    CHECK_MESSAGE(r.err.find(measurements.string() + ":6:17: records[1].experiment: unknown experiment 'rod-dropp'; the experiments are: ") !=
+                      std::string::npos,
+                  r.err);
+    CHECK_MESSAGE(r.err.find("rod-drop,") != std::string::npos, r.err);
+    // An empty measurement file is said to be empty, with no empty KEY part.
+    tilth::calibration::write_text_file(measurements, "# nothing measured yet\n");
+    const Result e = calibrate({"run", file.string(), "--out", blocked_output("empty_measurements").string(), "--quiet"},
+                               work / "empty_measurements.log");
+    CHECK(e.status == 1);
+    CHECK_MESSAGE(e.err.find("measurements: " + measurements.string() + ": the file is empty") != std::string::npos, e.err);
+    CHECK_MESSAGE(e.err.find(": : ") == std::string::npos, e.err);
+  }
+
+  TEST_CASE("a campaign file of more than one YAML document is refused at the second") {
+    const fs::path file = variant("second_document", "seed: 7\n", "seed: 7\n");
+    const std::string one = read_text_file(file);
+    const auto lines = std::count(one.begin(), one.end(), '\n');
+    tilth::calibration::write_text_file(file, one + "---\nseed: 8\n");
+    const Result r = calibrate({"run", file.string(), "--out", blocked_output("second_document").string(), "--quiet"},
+                               work / "second_document.log");
+    CHECK(r.status == 1);
+    CHECK_MESSAGE(r.err.find(fmt::format("{}:{}:1: a second YAML document", file.string(), lines + 1)) != std::string::npos, r.err);
+    // A `---` before the one document is only its start.
+    tilth::calibration::write_text_file(file, "---\n" + one);
+    const Result s = calibrate({"run", file.string(), "--out", blocked_output("second_document").string(), "--quiet"},
+                               work / "second_document.log");
+    CHECK(s.status == 1);  // the blocked run store
+    CHECK_MESSAGE(s.err.find("YAML document") == std::string::npos, s.err);
+    CHECK_MESSAGE(s.err.find("runs.sqlite") != std::string::npos, s.err);
+  }
+
+  TEST_CASE("--quiet silences the progress, not the campaign's notes") {
+    const fs::path file = variant("quiet_notes", "target: {experiment: repose-funnel, observable: repose_angle, sd: 1.0}",
+                                  "target: {experiment: slope-friction, observable: sliding_angle, sd: 2.0}");
+    const Result r = calibrate({"run", file.string(), "--out", blocked_output("quiet_notes").string(), "--quiet"}, work / "quiet_notes.log");
+    CHECK(r.status == 1);  // the blocked run store
+    CHECK_MESSAGE(r.err.find("note: target.sd 2 of the campaign file is not used: the measurement file") != std::string::npos, r.err);
+  }
 }
 
 TEST_SUITE("resume") {
@@ -590,7 +722,8 @@ TEST_SUITE("resume") {
     const auto after = stored_runs(dir / "runs.sqlite");
     CHECK(after.size() == 34);
     CHECK(count_status(after, "done") == 34);
-    for (const auto& [key, state] : before) {
+    for (const auto& [before_key, state] : before) {
+      const std::string& key = before_key;  // a named copy: doctest's macros capture it
       CAPTURE(key);
       REQUIRE(after.count(key) == 1);
       // Finished before the kill: never run again. In flight at the kill: redone once more.

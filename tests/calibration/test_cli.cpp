@@ -275,4 +275,61 @@ TEST_SUITE("cli") {
     CHECK(r.err.find(bad + ": line 1") != std::string::npos);  // not JSON
     fs::remove_all(dir);
   }
+
+  TEST_CASE("a folder or an empty file where a file is expected is said so, naming the path") {
+    const fs::path dir = calibration_test::scratch_directory("cli-folders");
+    const std::string folder = (dir / "a_folder").string();
+    fs::create_directories(folder);
+    // Each in the program's words: not the standard library's, not an empty KEY part.
+    const auto check_plain = [](const Run& r, const std::string& expected) {
+      CHECK(r.status == 1);
+      CHECK_MESSAGE(r.err.find(expected) != std::string::npos, r.err);
+      CHECK_MESSAGE(r.err.find(": : ") == std::string::npos, r.err);
+      CHECK_MESSAGE(r.err.find("filesystem error") == std::string::npos, r.err);
+      CHECK_MESSAGE(r.err.find("basic_filebuf") == std::string::npos, r.err);
+    };
+    check_plain(run(dir, {"run", folder, "--out", (dir / "out").string(), "--quiet"}), folder + ": is a folder, not a campaign file");
+    check_plain(run(dir, {"design", "pb", "--factors", "3", "--csv", folder}), folder + ": is a folder; give the name of a file to write");
+    CHECK_FALSE(fs::exists(folder + ".part"));
+    check_plain(run(dir, {"anova", "--data", folder, "--factors", "G,C", "--response", "Y"}), folder + ": is a folder, not a file");
+    check_plain(run(dir, {"optimize", "--model", folder, "--target", "1"}), folder + ": is a folder, not a file");
+    check_plain(run(dir, {"diagnose", folder, "--simulator", "analytic", "--out", (dir / "diagnosis").string(), "--quiet"}),
+                folder + ": is a folder, not an observable file");
+    const std::string empty = (dir / "empty.yaml").string();
+    write_text_file(empty, "");
+    check_plain(run(dir, {"diagnose", empty, "--simulator", "analytic", "--out", (dir / "diagnosis").string(), "--quiet"}),
+                empty + ": the file is empty");
+    fs::remove_all(dir);
+  }
+
+  TEST_CASE("optimize: a reference outside the model's box is warned about, naming the factor and its range") {
+    const fs::path dir = calibration_test::scratch_directory("cli-reference");
+    const std::string model = (dir / "pb.json").string();
+    REQUIRE(run(dir, {"anova", "--data", data("table5_plackett_burman.csv"), "--factors", "A,B,C,D,E,F,G", "--response", "Y_deg", "--model",
+                      "linear", "--low", "0.2,0.3,0.02,0.2,0.3,0.1,0.2", "--high", "0.8,0.9,0.08,0.8,0.9,0.3,0.8", "--json", model, "--quiet"})
+                .status == 0);
+    // G=5 for G=0.5: allowed (the choice is the solution in the box nearest to it), and said.
+    Run r = run(dir, {"optimize", "--model", model, "--target", "36.03", "--reference", "G=5,C=0.05", "--samples", "0"});
+    CHECK(r.status == 0);
+    CHECK_MESSAGE(r.err.find("warning: --reference G=5 lies outside the model's box (G 0.2 .. 0.8)") != std::string::npos, r.err);
+    CHECK_MESSAGE(r.err.find("C=") == std::string::npos, r.err);  // C is inside
+    r = run(dir, {"optimize", "--model", model, "--target", "36.03", "--reference", "G=0.5,C=0.05", "--samples", "0"});
+    CHECK(r.status == 0);
+    CHECK_MESSAGE(r.err.find("warning") == std::string::npos, r.err);
+    fs::remove_all(dir);
+  }
+
+  TEST_CASE("relative-error: a measured value whose relative error is not finite is refused, naming --measured") {
+    const fs::path dir = calibration_test::scratch_directory("cli-tiny-measured");
+    for (const char* measured : {"1e-320", "1e-306"}) {  // subnormal; normal, but overflowing beside 30
+      CAPTURE(measured);
+      const Run r = run(dir, {"relative-error", "--data", data("table7_steepest_ascent.csv"), "--response", "repose_angle_deg", "--measured",
+                              measured});
+      CHECK(r.status == 2);
+      CHECK(r.out.empty());  // refused before any table row
+      CHECK_MESSAGE(r.err.find("--measured " + std::string(measured)) != std::string::npos, r.err);
+      CHECK_MESSAGE(r.err.find("finite") != std::string::npos, r.err);
+    }
+    fs::remove_all(dir);
+  }
 }

@@ -217,7 +217,7 @@ records:
     CHECK(std::string(e.what()).find("bad.yaml:") == 0);
     CHECK(std::string(e.what()).find("a second YAML document") != std::string::npos);
     e = error_of("");
-    CHECK(std::string(e.what()) == "bad.yaml: (top level): the file is empty");
+    CHECK(std::string(e.what()) == "bad.yaml: the file is empty (an observable file has source: and records:)");
     CHECK_THROWS_WITH_AS((void)ex::read_observable_file(TILTH_TEST_BINARY_DIR), doctest::Contains("is a folder, not an observable file"), tilth::Error);
   }
 

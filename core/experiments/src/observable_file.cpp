@@ -231,7 +231,8 @@ class Reader {
   }
 
   ObservableFile file(const YAML::Node& root) const {
-    if (!root || root.IsNull()) fail_at(YAML::Mark::null_mark(), "", "the file is empty");
+    if (!root || root.IsNull())
+      throw ObservableFileError(fmt::format("{}: the file is empty (an observable file has source: and records:)", file_), file_, 0, "");
     check_keys(root, "", {"source", "description", "records"}, {"source", "records"});
     ObservableFile out;
     out.source = text(root["source"], "source");
@@ -313,7 +314,7 @@ ObservableFile parse_observable_file(const std::string& text, const std::string&
 
 ObservableFile read_observable_file(const std::filesystem::path& file) {
   std::error_code error;
-  if (std::filesystem::is_directory(file, error)) throw Error(fmt::format("'{}' is a folder, not an observable file", file.string()));
+  if (std::filesystem::is_directory(file, error)) throw Error(fmt::format("{}: is a folder, not an observable file", file.string()));
   std::ifstream in(file);
   if (!in) throw Error(fmt::format("cannot read observable file '{}'", file.string()));
   std::ostringstream text;

@@ -64,6 +64,17 @@ Campaign load_campaign(const std::filesystem::path& path) {
   ex::ObservableFile physical;
   try {
     physical = ex::read_observable_file(c.measurements);
+    // A record of an experiment that does not exist (a misspelt name) would be matched to
+    // nothing, and the campaign would then say only that the measurement is missing.
+    const Reader measured(c.measurements);
+    for (std::size_t k = 0; k < physical.records.size(); ++k) {
+      try {
+        (void)ex::experiment_definition(physical.records[k].experiment);
+      } catch (const std::exception& e) {
+        const YAML::Node records = YAML::LoadFile(c.measurements.string())["records"];
+        measured.fail(records[k]["experiment"], fmt::format("records[{}].experiment", k), e.what());
+      }
+    }
   } catch (const std::exception& e) {
     r.fail(root["measurements"], "measurements", e.what());
   }
@@ -195,12 +206,15 @@ Campaign load_campaign(const std::filesystem::path& path) {
            fmt::format("the target {} of {} has no sd: the measurement file {} gives none, so state one here", c.target.observable,
                        c.target.experiment, c.measurements.string()));
   }
-  if (!(c.target.sd > 0.0))
-    r.fail(target, "target.sd",
-           c.target.sd_source == "measurement file"
-               ? fmt::format("the measurement file {} gives sd {} for {} of {}: a target needs an sd > 0", c.measurements.string(),
-                             c.target.sd, c.target.observable, c.target.experiment)
-               : std::string("must be > 0"));
+  // A stated sd is pointed at where it is written, not at the target's mapping (another line
+  // in block style); the file's sd has no place in the campaign file but the target.
+  if (!(c.target.sd > 0.0)) {
+    if (c.target.sd_source == "measurement file")
+      r.fail(target, "target.sd",
+             fmt::format("the measurement file {} gives sd {} for {} of {}: a target needs an sd > 0", c.measurements.string(),
+                         c.target.sd, c.target.observable, c.target.experiment));
+    r.fail(target["sd"], "target.sd", "must be > 0");
+  }
 
   // Factors: parameters of the target experiment, screening levels inside the valid range.
   const YAML::Node factors = root["factors"];
@@ -222,7 +236,7 @@ Campaign load_campaign(const std::filesystem::path& path) {
     factor.parameter = r.text(f, key, "parameter");
     factor.low = r.number(f, key, "low");
     factor.high = r.number(f, key, "high");
-    if (!(factor.low < factor.high)) r.fail(f, key, "low must be below high");
+    if (!(factor.low < factor.high)) r.fail(f["high"], key + ".high", fmt::format("must be above low ({})", factor.low));
     if (!has_parameter(target_parameters, factor.parameter))
       r.fail(f["parameter"], key + ".parameter",
              fmt::format("{} has no parameter '{}' (`tilth experiment {} --help` lists them)", c.target.experiment, factor.parameter,

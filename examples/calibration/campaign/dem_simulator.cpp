@@ -86,7 +86,7 @@ DiagnosisSuite load_diagnosis_suite(const std::filesystem::path& file) {
       r.fail(node["experiment"], key + ".experiment", e.what());
     }
     const YAML::Node observables = node["observables"];
-    if (!observables || !observables.IsSequence() || observables.size() == 0) r.fail(node, key + ".observables", "must be a non-empty list");
+    if (!observables || !observables.IsSequence() || observables.size() == 0) r.fail(observables ? observables : node, key + ".observables", "must be a non-empty list");
     std::vector<std::string> names;
     for (const auto& o : observables) {
       names.push_back(o.as<std::string>());
@@ -122,7 +122,8 @@ DiagnosisSuite load_diagnosis_suite(const std::filesystem::path& file) {
       for (const auto& group : suite.groups) {
         const auto specs = ex::experiment_definition(group.experiment).parameters();
         const auto spec = std::find_if(specs.begin(), specs.end(), [&](const ex::ParameterSpec& s) { return s.key == p.name; });
-        if (spec == specs.end()) r.fail(calibration[k], key + ".parameter", fmt::format("'{}' is not a parameter of {}", p.name, group.experiment));
+        if (spec == specs.end())
+          r.fail(calibration[k]["parameter"], key + ".parameter", fmt::format("'{}' is not a parameter of {}", p.name, group.experiment));
         const auto [lo, hi] = valid_interval(*spec);
         if (p.low < lo || p.high > hi)
           r.fail(calibration[k], key, fmt::format("{} .. {} leaves {}'s valid range {} .. {}", p.low, p.high, p.name, lo, hi));

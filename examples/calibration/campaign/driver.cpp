@@ -464,7 +464,7 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
         "the box (steepest.step), add centre points or larger runs, or choose other factors",
         target.observable);
     report.paragraph("**" + warning + ".**");
-    display.message("warning: " + warning);
+    display.notice("warning: " + warning);
   }
   {
     std::vector<std::vector<std::string>> rows;

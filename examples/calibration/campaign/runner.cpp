@@ -228,7 +228,11 @@ void ProgressDisplay::finished(const std::string& label, bool ok, double wall_se
 
 void ProgressDisplay::message(const std::string& text) {
   if (quiet_) return;
-  if (terminal_) std::fprintf(stderr, "\r\033[K");
+  notice(text);
+}
+
+void ProgressDisplay::notice(const std::string& text) {
+  if (terminal_ && !quiet_) std::fprintf(stderr, "\r\033[K");  // over the progress line, if one is drawn
   std::fprintf(stderr, "%s\n", text.c_str());
 }
 

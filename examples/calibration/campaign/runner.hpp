@@ -74,7 +74,8 @@ class ProcessExecutor final : public Executor {
 
 // Prints the campaign's progress on stderr: the stage, runs done of the stage and in all,
 // and each run in flight with its simulated time. On a terminal one line is redrawn about
-// once a second; otherwise a line per finished run and a summary every 20 s.
+// once a second; otherwise a line per finished run and a summary every 20 s. Quiet silences
+// the progress only: notes and warnings (notice) are printed all the same.
 class ProgressDisplay {
  public:
   explicit ProgressDisplay(bool quiet);
@@ -82,7 +83,8 @@ class ProgressDisplay {
   void started(const std::string& label);
   void progress(const std::string& label, const std::string& line);
   void finished(const std::string& label, bool ok, double wall_seconds);
-  void message(const std::string& text);
+  void message(const std::string& text);  // progress: not when quiet
+  void notice(const std::string& text);   // a note or warning: also when quiet
   void refresh(bool force);
 
  private:

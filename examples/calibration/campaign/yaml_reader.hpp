@@ -8,8 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <initializer_list>
 #include <string>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -28,16 +30,25 @@ class Reader {
 
   // The file's top-level mapping (`what` names the file's kind in messages). A key given twice
   // in any mapping is refused: YAML's parser keeps both and a lookup takes the first, so the
-  // second would be silently ignored.
+  // second would be silently ignored. So is a second document (after `---`), for the same reason.
   [[nodiscard]] YAML::Node load(const std::string& what) const {
-    YAML::Node root;
+    // A folder opens as a stream and fails on reading, in the standard library's words.
+    std::error_code ec;
+    if (std::filesystem::is_directory(file_, ec)) throw CampaignError(fmt::format("{}: is a folder, not a {}", file_.string(), what));
+    std::vector<YAML::Node> documents;
     try {
-      root = YAML::LoadFile(file_.string());
+      documents = YAML::LoadAllFromFile(file_.string());
     } catch (const YAML::BadFile&) {
       throw CampaignError(fmt::format("{}: cannot read the {}", file_.string(), what));
     } catch (const YAML::Exception& e) {
       throw CampaignError(fmt::format("{}:{}:{}: {}", file_.string(), e.mark.line + 1, e.mark.column + 1, e.msg));
+    } catch (const std::ios_base::failure&) {
+      throw CampaignError(fmt::format("{}: cannot read the {}", file_.string(), what));
     }
+    if (documents.size() > 1)
+      throw CampaignError(fmt::format("{}:{}:1: a second YAML document ('---'); a {} is one document, and the rest would be ignored",
+                                      file_.string(), document_start_line(documents[1]), what));
+    const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
     if (!root.IsMap()) throw CampaignError(fmt::format("{}: the {} must be a mapping of keys (is the file empty?)", file_.string(), what));
     refuse_repeated_keys(root, "");
     return root;
@@ -118,6 +129,19 @@ class Reader {
         refuse_repeated_keys(entry.second, join(key, name), depth + 1);
       }
     }
+  }
+
+  // The 1-based line of the `---` that starts `document`: its node's mark is where its content
+  // starts (or the end of the file, for an empty one), so the marker is the last `---` line at
+  // or before it.
+  [[nodiscard]] int document_start_line(const YAML::Node& document) const {
+    const int content = document.Mark().line;
+    std::ifstream in(file_);
+    std::string line;
+    int marker = -1;
+    for (int at = 0; std::getline(in, line) && (content < 0 || at <= content); ++at)
+      if (line.rfind("---", 0) == 0 && (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r')) marker = at;
+    return (marker >= 0 ? marker : std::max(content, 0)) + 1;
   }
 
   static std::string join(const std::string& parent, const std::string& key) {

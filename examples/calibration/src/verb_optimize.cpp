@@ -4,7 +4,10 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "cli.hpp"
+#include "tilth_calibrate/csv.hpp"
 #include "tilth_calibrate/errors.hpp"
 #include "tilth_calibrate/json.hpp"
 #include "tilth_calibrate/model_json.hpp"
@@ -20,7 +23,8 @@ int optimize(Arguments raw) {
       "optimize", raw,
       {{"model", true, "model JSON written by anova (required)"},
        {"target", true, "target value of the response (required)"},
-       {"reference", true, "reference point in actual units, e.g. G=0.4,C=0.04 (default: the design centre)"},
+       {"reference", true, "reference point in actual units, e.g. G=0.4,C=0.04 (default: the design centre); the choice is the "
+                         "solution nearest to it (one outside the box is warned about)"},
        {"samples", true, "points of the solution set to report (default 20)"},
        {"seed", true, "seed for the sample's starting points (default 1)"},
        {"limits", true, "desirability limits LOW,HIGH (default: the observed response range)"},
@@ -39,7 +43,21 @@ int optimize(Arguments raw) {
   options.target = *args.optional_number("target");
   options.samples = args.integer("samples", 20, 0, 10000);
   options.seed = args.seed("seed", 1);
-  if (const auto ref = args.value("reference")) options.reference_coded = cli::parse_assignments_coded("reference", *ref, model);
+  if (const auto ref = args.value("reference")) {
+    options.reference_coded = cli::parse_assignments_coded("reference", *ref, model);
+    // Outside the box is allowed (the choice is then the solution inside it nearest to the
+    // reference), but it is more often a slip (G=5 for G=0.5), and the model's value printed
+    // there is an extrapolation: said, with the box.
+    for (std::size_t f = 0; f < model.factor_count(); ++f)
+      if (std::abs(options.reference_coded[f]) > 1.0 + 1e-9) {
+        const FactorRange& range = model.factors[f];
+        fmt::print(stderr,
+                   "tilth-calibrate optimize: warning: --reference {}={} lies outside the model's box ({} {} .. {}): the model is "
+                   "extrapolated there, and the choice is the solution inside the box nearest to it\n",
+                   range.name, format_level(range.to_actual(options.reference_coded[f])), range.name, format_level(range.low),
+                   format_level(range.high));
+      }
+  }
   if (const auto limits = args.value("limits")) {
     const auto l = cli::parse_number_list("limits", *limits);
     if (l.size() != 2) throw UsageError("optimize: --limits needs two numbers, LOW,HIGH");

@@ -34,17 +34,26 @@ int relative_error(Arguments raw) {
   if (!args.has("measured")) throw UsageError("relative-error: option --measured is required");
   const double measured = *args.optional_number("measured");
   if (measured == 0.0) throw UsageError("relative-error: --measured is 0, so a relative error is undefined");
+  // A subnormal value (1e-320) is all but 0: dividing by it overflows to inf %.
+  if (!std::isnormal(measured))
+    throw UsageError(fmt::format("relative-error: --measured {} is too close to 0 for a relative error (it would not be finite)", measured));
 
   const CsvTable table = read_csv(data);
   const std::vector<double> values = table.numeric_column(response);
   if (values.empty()) throw InputError(fmt::format("{}: no data rows (a header only): nothing to compare with the measured {}", data, measured));
   const auto run_col = table.find_column("run");
-  std::size_t best = 0;
   std::vector<double> errors;
+  for (std::size_t r = 0; r < values.size(); ++r) {
+    errors.push_back(relative_error_percent(values[r], measured));
+    // A normal but tiny --measured (1e-306) still overflows against an ordinary response.
+    if (!std::isfinite(errors[r]))
+      throw UsageError(fmt::format("relative-error: --measured {} is too small beside {} = {} ({}:{}): the relative error is not finite",
+                                   measured, response, format_number(values[r]), data, table.line_numbers[r]));
+  }
+  std::size_t best = 0;
   const std::size_t width = std::max<std::size_t>(16, response.size() + 2);
   fmt::print("{:>6}{:>{}}{:>22}\n", "run", response, width, "relative error (%)");
   for (std::size_t r = 0; r < values.size(); ++r) {
-    errors.push_back(relative_error_percent(values[r], measured));
     if (std::abs(errors[r]) < std::abs(errors[best])) best = r;
     fmt::print("{:>6}{:>{}}{:>22.2f}\n", run_col ? table.rows[r][*run_col] : std::to_string(r + 1),
                format_number(values[r]), width, errors[r]);

@@ -67,7 +67,7 @@ int run(Arguments raw) {
                              {"retry-failed", false, "simulate again the runs stored as failed (a failed steepest-ascent step is otherwise final)"},
                              {"stop-after", true, "screening, steepest, box-behnken or optimum"},
                              {"full", false, "without a campaign file: the paper's campaign at paper scale (paper_full.yaml)"},
-                             {"quiet", false, "no progress display"}});
+                             {"quiet", false, "no progress display (notes and warnings are still printed)"}});
   if (args.help_requested()) {
     fmt::print("usage: tilth-calibrate run [CAMPAIGN.yaml] --out DIR [--jobs N] [--threads T] [--resume]\n{}", args.option_help());
     return 0;
@@ -99,8 +99,8 @@ int run(Arguments raw) {
                                          ? campaign::write_embedded_campaign(out / "campaign", args.flag("full"))
                                          : std::filesystem::path(args.positional()[0]);
   const campaign::Campaign c = campaign::load_campaign(file);  // every check before any simulation
-  if (!args.flag("quiet"))
-    for (const auto& note : c.input_notes) fmt::print(stderr, "note: {}\n", note);
+  // Also with --quiet, which silences the progress only: a note is about the inputs.
+  for (const auto& note : c.input_notes) fmt::print(stderr, "note: {}\n", note);
 
   campaign::RunStore store(store_file, campaign::program_build());
   store.claim_campaign(c.name);

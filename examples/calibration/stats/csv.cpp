@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <system_error>
 
 #include "tilth_calibrate/errors.hpp"
 
@@ -148,6 +149,10 @@ CsvTable parse_csv(std::string_view text, const std::filesystem::path& source) {
 }
 
 std::string read_text_file(const std::filesystem::path& file) {
+  // A folder opens as a stream on Linux and reads as nothing (or throws from the library):
+  // every verb would then report an empty file, or the library's own words.
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw InputError(fmt::format("{}: is a folder, not a file", file.string()));
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open the file for reading", file.string()));
   std::ostringstream buffer;
@@ -158,14 +163,23 @@ std::string read_text_file(const std::filesystem::path& file) {
 
 void write_text_file(const std::filesystem::path& file, std::string_view text) {
   // Through a temporary and a rename: a killed process leaves the old file or the new one,
-  // never half of one (resumed commands trust what they find).
+  // never half of one (resumed commands trust what they find). A folder is refused first: the
+  // rename over it would fail in the library's words and leave FILE.part behind.
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw InputError(fmt::format("{}: is a folder; give the name of a file to write", file.string()));
   const std::filesystem::path temporary = file.string() + ".part";
   std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
   if (!out) throw InputError(fmt::format("{}: cannot open the file for writing", file.string()));
   out.write(text.data(), static_cast<std::streamsize>(text.size()));
   out.close();
   if (!out) throw InputError(fmt::format("{}: write error", file.string()));
-  std::filesystem::rename(temporary, file);
+  std::filesystem::rename(temporary, file, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);  // no FILE.part left behind
+    throw InputError(fmt::format("{}: cannot replace the file ({})", file.string(), ec.message()));
+  }
 }
 
 CsvTable read_csv(const std::filesystem::path& file) { return parse_csv(read_text_file(file), file); }
