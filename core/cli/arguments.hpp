@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <thread>
 
 #include "tilth/error.hpp"
 
@@ -28,6 +29,11 @@ inline std::uint64_t whole_number(const std::string& option, const std::string& 
 inline int thread_count(const std::string& option, const std::string& text) {
   const std::uint64_t n = whole_number(option, text);
   if (n < 1 || n > 1024) throw tilth::Error(fmt::format("{} must be 1 .. 1024, got {}", option, text));
+  // More threads than cores share them, and every step waits at its barriers for the slowest:
+  // slower, not faster (allowed, for a machine shared with other work, but said).
+  if (const unsigned cores = std::thread::hardware_concurrency(); cores > 0 && n > cores)
+    fmt::print(stderr, "tilth: warning: {} {} is more than the {} cores here: the threads share cores and the run is slower, not faster\n",
+               option, n, cores);
   return static_cast<int>(n);
 }
 

@@ -162,7 +162,14 @@ int plugins_command(const std::vector<std::string>& args) {
   } catch (const tilth::PluginError&) {
   }
   fmt::print("search path:\n");
-  for (const auto& directory : host.search_directories()) fmt::print("  {}\n", directory.string());
+  for (const auto& directory : host.search_directories()) {
+    std::error_code error;
+    fmt::print("  {}{}\n", directory.string(), std::filesystem::is_directory(directory, error) ? "" : "  (not a folder here: skipped)");
+  }
+  if (!host.search_failures().empty()) {
+    fmt::print("not loaded:\n");
+    for (const auto& failure : host.search_failures()) fmt::print("  {}\n", failure);
+  }
   fmt::print("contact models:\n");
   for (const auto& name : host.contact_model_names()) fmt::print("  {:<20} {}\n", name, host.origin_of_contact_model(name));
   fmt::print("geometry kinds:\n");

@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include "tilth/particles.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
+
+#include "tilth/error.hpp"
 
 namespace tilth {
 
@@ -40,13 +45,37 @@ void reorder(std::vector<T>& values, const std::vector<std::size_t>& order) {
 }
 }  // namespace
 
+void ParticleStore::require_consistent() const {
+  const std::size_t n = id.size();
+  const std::pair<const char*, std::size_t> lengths[] = {
+      {"position", position.size()}, {"velocity", velocity.size()}, {"angular_velocity", angular_velocity.size()},
+      {"force", force.size()},       {"torque", torque.size()},     {"radius", radius.size()},
+      {"mass", mass.size()},         {"inertia", inertia.size()},   {"material", material.size()},
+      {"flags", flags.size()}};
+  for (const auto& [name, length] : lengths)
+    if (length != n)
+      throw Error(fmt::format("the particle store's {} array holds {} values for {} particles: its arrays were changed to different "
+                              "lengths (add particles with add_particle, remove them with remove_if)",
+                              name, length, n));
+}
+
 void ParticleStore::remove_if(const std::vector<bool>& remove) {
+  if (remove.size() != size())
+    throw Error(fmt::format("remove_if: the mask has {} entries for {} particles", remove.size(), size()));
   keep_if(id, remove), keep_if(position, remove), keep_if(velocity, remove), keep_if(angular_velocity, remove);
   keep_if(force, remove), keep_if(torque, remove), keep_if(radius, remove), keep_if(mass, remove);
   keep_if(inertia, remove), keep_if(material, remove), keep_if(flags, remove);
 }
 
 void ParticleStore::permute(const std::vector<std::size_t>& order) {
+  // A repeated or missing slot would copy one particle over another.
+  std::vector<bool> taken(size(), false);
+  bool is_permutation = order.size() == size();
+  for (std::size_t k = 0; is_permutation && k < order.size(); ++k) {
+    is_permutation = order[k] < size() && !taken[order[k]];
+    if (is_permutation) taken[order[k]] = true;
+  }
+  if (!is_permutation) throw Error(fmt::format("permute: the order ({} entries) is not a permutation of the {} slots", order.size(), size()));
   reorder(id, order), reorder(position, order), reorder(velocity, order), reorder(angular_velocity, order);
   reorder(force, order), reorder(torque, order), reorder(radius, order), reorder(mass, order);
   reorder(inertia, order), reorder(material, order), reorder(flags, order);

@@ -265,7 +265,10 @@ void PluginHost::require(Kind kind, const std::string& name) {
       if (std::find(scanned_files_.begin(), scanned_files_.end(), file) != scanned_files_.end()) continue;
       scanned_files_.push_back(file);
       std::string why;
-      if (!load_file(file, true, &why)) failures.push_back(why);
+      if (!load_file(file, true, &why)) {
+        failures.push_back(why);
+        search_failures_.push_back(why);
+      }
     }
     if (registered(kind, name)) {
       for (const auto& failure : failures) fmt::print(stderr, "tilth: warning: {}\n", failure);

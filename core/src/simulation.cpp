@@ -194,6 +194,16 @@ std::size_t find_surface_contacts(const abi::GeometryShape& shape, const Vec3& l
   return count;
 }
 
+// A body whose pose or motion is not finite would move its contacts to NaN without a word.
+void require_finite_body(const GeometryBody& body, double time) {
+  const char* what = !body.position.allFinite()           ? "position"
+                     : !body.orientation.coeffs().allFinite() ? "orientation"
+                     : !body.velocity.allFinite()         ? "velocity"
+                     : !body.angular_velocity.allFinite() ? "angular velocity"
+                                                          : nullptr;
+  if (what != nullptr) throw Error(fmt::format("geometry '{}' at t = {} s has a non-finite {}", body.name, time, what));
+}
+
 void require_finite_state(const ParticleStore& p, std::uint64_t step, double time, double time_step) {
   for (std::size_t k = 0; k < p.size(); ++k) require_finite_particle(p, k, step, time, time_step);
 }
@@ -419,6 +429,7 @@ struct Simulation::Impl {
   std::vector<std::uint32_t> gathered;
   int summing_team = 0;  // team size the assignment is for; 0 before the first
   std::vector<Vec3> position_at_build;
+  std::vector<double> radius_at_build;  // m: a radius changed between steps needs a new search
   std::vector<ParticleId> id_at_build;  // slot -> id when the list was built
   std::vector<std::uint32_t> old_slot_of_id;  // rebuild scratch: id -> slot in the old list
   std::vector<std::size_t> slot_order;       // rebuild scratch: new slot -> old slot
@@ -531,6 +542,7 @@ GeometryId Simulation::add_geometry(GeometryBody body) {
   if (body.dynamics && (!(body.dynamics->mass > 0.0) || (body.dynamics->free_rotation && !(body.dynamics->principal_inertia.array() > 0.0).all())))
     throw Error(fmt::format("geometry '{}': a moving body needs a positive mass (and positive inertia to rotate)", body.name));
   if (body.material >= materials_.size()) throw Error(fmt::format("geometry '{}': material id out of range", body.name));
+  require_finite_body(body, time_);
   if (initialised_) {
     // Added during a run: every particle material of the run (those set up for, which
     // add_particle still takes) must have a model for this wall.
@@ -602,7 +614,13 @@ double Simulation::smallest_rayleigh_time() const {
   return smallest;
 }
 
-double Simulation::time_step_needed(MaterialId material, double radius) const { return step_limit(material, radius, nullptr); }
+double Simulation::time_step_needed(MaterialId material, double radius) const {
+  if (material >= materials_.size())
+    throw Error(fmt::format("time_step_needed: material id {} out of range ({} materials)", material, materials_.size()));
+  if (!(radius > 0.0 && std::isfinite(radius)))
+    throw Error(fmt::format("time_step_needed: radius must be positive and finite, got {}", radius));
+  return step_limit(material, radius, nullptr);
+}
 
 double Simulation::step_limit(MaterialId material, double radius, std::string* limiting_model) const {
   // The Rayleigh fraction (unless the step is fixed), and no longer than any model of the
@@ -631,6 +649,7 @@ std::string Simulation::set_up_for() const {
 
 void Simulation::require_set_up_for_particles(bool finite_state) const {
   const ParticleStore& p = particles_;
+  p.require_consistent();
   // The first particle that has blown up, reported after the set-up checks: a radius changed
   // through particles() is the cause to name when it also made the particle blow up.
   std::size_t blown_up = p.size();
@@ -643,6 +662,10 @@ void Simulation::require_set_up_for_particles(bool finite_state) const {
     if (!(p.radius[k] >= impl_->step_radius[material] && std::isfinite(p.radius[k])))
       throw Error(fmt::format("particle {} at t = {} s has radius {} m and material '{}', changed through particles(); {}", p.id[k], time_,
                               p.radius[k], materials_[material].name, set_up_for()));
+    if (!(p.mass[k] > 0.0 && std::isfinite(p.mass[k]) && p.inertia[k] > 0.0 && std::isfinite(p.inertia[k])))
+      throw Error(fmt::format("particle {} at t = {} s has mass {} kg and moment of inertia {} kg m^2, changed through particles(): both "
+                              "must be positive and finite",
+                              p.id[k], time_, p.mass[k], p.inertia[k]));
   }
   if (blown_up < p.size()) require_finite_particle(p, blown_up, steps_, time_, time_step_);
 }
@@ -652,6 +675,7 @@ void Simulation::require_set_up_for_bodies() const {
     if (!body.shape || body.material >= materials_.size())
       throw Error(fmt::format("geometry '{}' at t = {} s has no shape or a material id out of range: changed through geometry()", body.name,
                               time_));
+    require_finite_body(body, time_);
     for (std::size_t m = 0; m < materials_.size(); ++m)
       if (impl_->stepped(m) && !impl_->pair_table[material_pair(m, body.material, materials_.size())])
         throw Error(fmt::format("geometry '{}' at t = {} s: no interaction is defined between materials '{}' and '{}' (its material was "
@@ -714,6 +738,9 @@ bool Simulation::sources_finished() const {
 std::size_t Simulation::add_particle(const Vec3& position, double radius, MaterialId material, const Vec3& velocity) {
   if (material >= materials_.size()) throw Error("add_particle: material id out of range");
   if (!(radius > 0.0 && std::isfinite(radius))) throw Error(fmt::format("add_particle: radius must be positive and finite, got {}", radius));
+  if (!position.allFinite() || !velocity.allFinite())
+    throw Error(fmt::format("add_particle: position ({}, {}, {}) m and velocity ({}, {}, {}) m/s must be finite", position.x(), position.y(),
+                            position.z(), velocity.x(), velocity.y(), velocity.z()));
   if (initialised_) require_can_join(material, radius, "add_particle");
   impl_->rebuild_needed = true;
   impl_->forces_valid = false;
@@ -788,8 +815,21 @@ void Simulation::initialise() {
     throw Error(fmt::format("contact model '{}' gives a critical time step of {} s; it must be positive and finite", limiting_model,
                             time_step_));
   if (!usable) throw Error(fmt::format("the time step is {} s; it must be positive and finite", time_step_));
+  // Settings that would be read in silence: a negative or NaN skin as "the default", threads
+  // below 1 as one, an inverted domain as "remove every particle".
+  if (!(settings_.skin >= 0.0 && std::isfinite(settings_.skin)))
+    throw Error(fmt::format("skin must be >= 0 and finite (0: a tenth of the smallest diameter), got {} m", settings_.skin));
+  if (settings_.threads < 1) throw Error(fmt::format("threads must be at least 1, got {}", settings_.threads));
+  if (!settings_.gravity.allFinite())
+    throw Error(fmt::format("gravity must be finite, got ({}, {}, {}) m/s^2", settings_.gravity.x(), settings_.gravity.y(), settings_.gravity.z()));
+  if (const auto& domain = settings_.domain) {
+    const auto& [lower, upper] = *domain;
+    if (!(lower.allFinite() && upper.allFinite() && (lower.array() < upper.array()).all()))
+      throw Error(fmt::format("domain: the upper corner ({}, {}, {}) m must exceed the lower ({}, {}, {}) m in every direction, both finite",
+                              upper.x(), upper.y(), upper.z(), lower.x(), lower.y(), lower.z()));
+  }
   impl.skin = settings_.skin > 0.0 ? settings_.skin : 0.2 * min_radius;
-  impl.threads = std::max(1, settings_.threads);
+  impl.threads = settings_.threads;
   impl.pair_batches.assign(static_cast<std::size_t>(impl.threads), std::vector<Batch>(impl.pair_table.size()));
   impl.wall_batches.assign(static_cast<std::size_t>(impl.threads), std::vector<Batch>(impl.pair_table.size()));
   impl.active_by_thread.assign(static_cast<std::size_t>(impl.threads), 0);
@@ -859,6 +899,9 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
   require_set_up_for_bodies();
   auto& impl = *impl_;
   auto& p = particles_;
+  // A radius changed through particles() since the last search reaches other partners (a
+  // larger one, also further: the rebuild widens the contact ranges for it).
+  if (!impl.rebuild_needed && impl.radius_at_build != p.radius) impl.rebuild_needed = true;
   const double dt = time_step_;
   const double half_dt = 0.5 * dt;
   Vec3 gravity = settings_.gravity;  // as the step reads it; observers may change it between steps
@@ -1078,6 +1121,7 @@ void Simulation::advance(std::uint64_t steps, double* particle_steps) {
       std::sort(candidates.begin(), candidates.end(), [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
     }
     impl.position_at_build = p.position;
+    impl.radius_at_build = p.radius;
   };
   auto end_rebuild = [&](int team) {
     impl.id_at_build = p.id;
@@ -1589,6 +1633,16 @@ RunResult Simulation::run(const StopConditions& stop) {
   initialise();
   if (!stop.end_time && !stop.max_steps && !stop.kinetic_energy_per_particle && !stop.max_speed)
     throw Error("a run needs at least one stop condition");
+  // A condition that can never be met would leave the run to the others, or run it forever.
+  if (stop.end_time && !std::isfinite(*stop.end_time))
+    throw Error(fmt::format("stop end_time must be finite, got {} s (leave it unset for no end time)", *stop.end_time));
+  if (stop.kinetic_energy_per_particle && !(*stop.kinetic_energy_per_particle > 0.0 && std::isfinite(*stop.kinetic_energy_per_particle)))
+    throw Error(fmt::format("stop kinetic_energy_per_particle must be positive and finite, got {} J: a mean energy never falls below it",
+                            *stop.kinetic_energy_per_particle));
+  if (stop.max_speed && !(*stop.max_speed > 0.0 && std::isfinite(*stop.max_speed)))
+    throw Error(fmt::format("stop max_speed must be positive and finite, got {} m/s: no sphere is ever slower", *stop.max_speed));
+  if (!(stop.settle_after >= 0.0 && std::isfinite(stop.settle_after)))
+    throw Error(fmt::format("stop settle_after must be >= 0 and finite, got {} s", stop.settle_after));
   const auto started = std::chrono::steady_clock::now();
   const double start_time = time_;
   const std::uint64_t start_steps = steps_;

@@ -3,8 +3,10 @@
 // (verbs, options, CSV and JSON outputs, exit statuses 0 / 1 / 2, error messages).
 
 #include <doctest/doctest.h>
+
 #include <sys/wait.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 
@@ -54,6 +56,23 @@ Run run(const fs::path& dir, const std::vector<std::string>& args, const std::st
 }
 
 std::string data(const char* file) { return calibration_test::paper_data(file).string(); }
+
+bool says(const Run& r, const std::string& text) { return r.err.find(text) != std::string::npos; }
+
+// Occurrences of `text` in `in`.
+std::size_t count_of(const std::string& in, const std::string& text) {
+  std::size_t n = 0;
+  for (auto at = in.find(text); at != std::string::npos; at = in.find(text, at + text.size())) ++n;
+  return n;
+}
+
+// The quickest twin diagnosis on the stand-in: one candidate, no bootstrap, no confirmation.
+const std::vector<std::string> quick_twin_diagnosis = {"--candidates", "stiffness", "--bootstrap", "0", "--no-confirm", "--quiet"};
+
+std::vector<std::string> with(std::vector<std::string> args, const std::vector<std::string>& more) {
+  args.insert(args.end(), more.begin(), more.end());
+  return args;
+}
 
 const std::string quartic = "terms:G,C,E,A,GC,GE,GA,CE,CA,EA,G2,C2,E2,A2,G2C,G2E,G2A,GC2,GE2,C2E,C2A,CE2,G2C2,G2E2";
 
@@ -330,6 +349,154 @@ TEST_SUITE("cli") {
       CHECK_MESSAGE(r.err.find("--measured " + std::string(measured)) != std::string::npos, r.err);
       CHECK_MESSAGE(r.err.find("finite") != std::string::npos, r.err);
     }
+    fs::remove_all(dir);
+  }
+
+  TEST_CASE("stray positional arguments are refused before any work, naming them") {
+    const fs::path dir = calibration_test::scratch_directory("cli-stray");
+    const std::string out = (dir / "out").string();
+    struct Case {
+      std::vector<std::string> args;
+      std::string expected;
+    };
+    const std::vector<Case> cases = {
+        {{"design", "pb", "stray", "--factors", "7"}, "design: one design kind (pb, bbd, ccd, lhs or factorial) is expected; unexpected argument 'stray'"},
+        {{"anova", "a", "b", "--data", data("table5_plackett_burman.csv")}, "anova: unexpected arguments 'a', 'b'"},
+        {{"steepest", "--model", "m.json", "stray"}, "steepest: unexpected argument 'stray'"},
+        {{"optimize", "--model", "m.json", "stray"}, "optimize: unexpected argument 'stray'"},
+        {{"relative-error", "--data", "d.csv", "stray"}, "relative-error: unexpected argument 'stray'"},
+        {{"run", "a.yaml", "stray", "--out", out}, "run: at most one campaign file is expected; unexpected argument 'stray'"},
+        // A known experiment: without the check it would simulate (the timeout below bounds that).
+        {{"run-one", "--experiment", "slope-friction", "--out", (dir / "x.yaml").string(), "stray"}, "run-one: unexpected argument 'stray'"},
+        {{"diagnose", "m.yaml", "stray", "--out", out}, "diagnose: one measurement file is expected; unexpected argument 'stray'"},
+        {{"twin", "generate", "--out", out, "--simulator", "analytic", "--cases", "1", "stray"}, "twin generate: unexpected argument 'stray'"},
+        {{"twin", "diagnose", "tw1", "tw2"}, "twin diagnose: one twin folder is expected; unexpected argument 'tw2'"},
+        {{"twin", "score", "tw1", "tw2", "tw3"}, "twin score: one twin folder is expected; unexpected arguments 'tw2', 'tw3'"},
+    };
+    for (const auto& c : cases) {
+      CAPTURE(c.args[0]);
+      const Run r = run(dir, c.args, "timeout 60");
+      CHECK(r.status == 2);
+      CHECK_MESSAGE(says(r, c.expected), r.err);
+    }
+    CHECK_FALSE(fs::exists(out));
+    CHECK_FALSE(fs::exists(dir / "x.yaml"));
+    // --help still answers, whatever else is on the line.
+    CHECK(run(dir, {"run-one", "--help", "stray"}).status == 0);
+    fs::remove_all(dir);
+  }
+
+  TEST_CASE("run-one: an --out it cannot write is refused before the simulation") {
+    const fs::path dir = calibration_test::scratch_directory("cli-run-one-out");
+    // Without the check each would simulate first (the timeout bounds that, failing the test).
+    Run r = run(dir, {"run-one", "--experiment", "slope-friction", "--out", (dir / "missing" / "x.yaml").string(), "--quiet"}, "timeout 60");
+    CHECK(r.status == 1);
+    CHECK_MESSAGE(says(r, (dir / "missing" / "x.yaml").string() + ": the folder " + (dir / "missing").string() + " does not exist"), r.err);
+    CHECK_FALSE(fs::exists(dir / "missing"));
+    r = run(dir, {"run-one", "--experiment", "slope-friction", "--out", dir.string(), "--quiet"}, "timeout 60");
+    CHECK(r.status == 1);
+    CHECK_MESSAGE(says(r, dir.string() + ": is a folder"), r.err);
+    fs::remove_all(dir);
+  }
+
+  TEST_CASE("run and run-one: more DEM threads at once than cores is warned about, once") {
+    const fs::path dir = calibration_test::scratch_directory("cli-oversubscribed");
+    // 4096 x 4096 threads exceed any machine's cores; the missing inputs then stop each command.
+    Run r = run(dir, {"run", (dir / "missing.yaml").string(), "--out", (dir / "out").string(), "--jobs", "4096", "--threads", "4096", "--quiet"});
+    CHECK(r.status == 1);
+    CHECK_MESSAGE(says(r, "run: warning: --jobs 4096 x --threads 4096 = 16777216 DEM threads at once, more than this machine's"), r.err);
+    CHECK(count_of(r.err, "warning") == 1);
+    r = run(dir, {"run-one", "--experiment", "no-such-experiment", "--threads", "4096", "--out", (dir / "x.yaml").string()});
+    CHECK(r.status == 1);
+    CHECK_MESSAGE(says(r, "run-one: warning: --threads 4096 = 4096 DEM threads at once"), r.err);
+    CHECK(count_of(r.err, "warning") == 1);
+    // One thread is no more than any machine has.
+    r = run(dir, {"run-one", "--experiment", "no-such-experiment", "--threads", "1", "--out", (dir / "x.yaml").string()});
+    CHECK_MESSAGE(!says(r, "warning"), r.err);
+    fs::remove_all(dir);
+  }
+
+  TEST_CASE("twin generate: refused arguments leave no --out folder behind") {
+    const fs::path dir = calibration_test::scratch_directory("cli-twin-generate");
+    const std::string out = (dir / "twins").string();
+    for (const auto& bad : std::vector<std::vector<std::string>>{{"--candidates", "capilary"}, {"--simulator", "lattice"},
+                                                                  {"--jobs", "0"}, {"--seed-noise", "-1"}, {"--seed-noise", "2"}}) {
+      CAPTURE(bad[0]);
+      std::vector<std::string> args = {"twin", "generate", "--out", out, "--cases", "1", "--quiet"};
+      if (bad[0] != "--simulator" && !(bad[0] == "--seed-noise" && bad[1] == "2")) args = with(args, {"--simulator", "analytic"});
+      const Run r = run(dir, with(args, bad));
+      CHECK(r.status == 2);
+      CHECK_FALSE(fs::exists(out));
+    }
+    fs::remove_all(dir);
+  }
+
+  TEST_CASE("twin diagnose and score: one twin folder, said the same way; the simulator is not an option of diagnose") {
+    const fs::path dir = calibration_test::scratch_directory("cli-twin-folder");
+    const fs::path not_suite = dir / "notsuite";
+    fs::create_directories(not_suite);
+    for (const char* step : {"diagnose", "score"}) {
+      CAPTURE(step);
+      const Run r = run(dir, {"twin", step, not_suite.string()});
+      CHECK(r.status == 1);
+      CHECK_MESSAGE(says(r, not_suite.string() + ": not a twin folder"), r.err);
+    }
+    const Run help = run(dir, {"twin", "diagnose", "--help"});
+    CHECK(help.status == 0);
+    CHECK_MESSAGE(help.out.find("--simulator") == std::string::npos, help.out);
+    CHECK_MESSAGE(help.out.find("--suite") == std::string::npos, help.out);
+    const Run r = run(dir, {"twin", "diagnose", not_suite.string(), "--simulator", "analytic"});
+    CHECK(r.status == 2);
+    CHECK_MESSAGE(says(r, "unknown option '--simulator'"), r.err);
+    fs::remove_all(dir);
+  }
+
+  TEST_CASE("twin: a diagnosis copied from another suite is not taken for its case's") {
+    const fs::path dir = calibration_test::scratch_directory("cli-twin-copied");
+    const fs::path first = dir / "tw1", second = dir / "tw3";
+    const std::vector<std::string> generate = {"twin", "generate", "--simulator", "analytic", "--cases", "1", "--quiet"};
+    REQUIRE(run(dir, with(generate, {"--seed", "1", "--out", first.string()})).status == 0);
+    REQUIRE(run(dir, with({"twin", "diagnose", first.string()}, quick_twin_diagnosis)).status == 0);
+    REQUIRE(run(dir, with(generate, {"--seed", "2", "--out", second.string()})).status == 0);
+    const fs::path diagnosis = first / "case-001" / "diagnosis" / "diagnosis.json";
+    CHECK(read_text_file(diagnosis).find("\"measurements_digest\"") != std::string::npos);
+    CHECK(run(dir, {"twin", "score", first.string()}).status == 0);  // its own: scored
+    // A fresh clone gives files the time they were written out: measurements newer than their
+    // diagnosis are still the ones it diagnosed.
+    const fs::path measured = first / "case-001" / "measurements.yaml";
+    fs::last_write_time(measured, fs::last_write_time(diagnosis) + std::chrono::hours(1));
+    CHECK(run(dir, {"twin", "score", first.string()}).status == 0);
+
+    // A copy is newer than the measurements beside it, but of others.
+    const auto copy_into_second = [&] {
+      fs::remove_all(second / "case-001" / "diagnosis");
+      fs::copy(first / "case-001" / "diagnosis", second / "case-001" / "diagnosis", fs::copy_options::recursive);
+    };
+    const auto check_refused_and_redone = [&] {
+      Run r = run(dir, {"twin", "score", second.string()});
+      CHECK(r.status == 1);
+      CHECK_MESSAGE(says(r, (second / "case-001" / "diagnosis" / "diagnosis.json").string() + ": a diagnosis of other measurements"), r.err);
+      r = run(dir, with({"twin", "diagnose", second.string(), "--resume"}, quick_twin_diagnosis));
+      CHECK(r.status == 0);
+      CHECK_MESSAGE(r.out.find("diagnosed before (kept)") == std::string::npos, r.out);
+      CHECK(run(dir, {"twin", "score", second.string()}).status == 0);
+    };
+    copy_into_second();
+    check_refused_and_redone();
+
+    // A diagnosis from before the digest was recorded (the committed suites') is checked by the
+    // measurement values it records: its own case's kept, another suite's not.
+    const json::Value recorded = json::parse(read_text_file(diagnosis), diagnosis.string());
+    json::Value without = json::Value::object();
+    for (const auto& [key, value] : recorded.members())
+      if (key != "measurements_digest") without.set(key, value);
+    json::write_file(diagnosis, without);
+    CHECK(run(dir, {"twin", "score", first.string()}).status == 0);
+    fs::last_write_time(measured, fs::last_write_time(diagnosis) + std::chrono::hours(1));  // as in a fresh clone
+    const Run kept = run(dir, with({"twin", "diagnose", first.string(), "--resume"}, quick_twin_diagnosis));
+    CHECK_MESSAGE(kept.out.find("case-001: diagnosed before (kept)") != std::string::npos, kept.out);
+    copy_into_second();
+    check_refused_and_redone();
     fs::remove_all(dir);
   }
 }

@@ -2,6 +2,7 @@
 // The three virtual experiments run end to end at small sizes and give physical observables;
 // the same seed gives the same observables; the command line writes the observable file.
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <thread>
 
 #include "support/contact_probe.hpp"
 #include "support/engine_fixtures.hpp"
@@ -392,6 +394,20 @@ output: {progress: false, geometry_force_interval: 0.001}
                             .c_str()) == 0);
     CHECK(read_text(log).find("particles were created overlapping geometry by more than a tenth of their radius (the first: particle") !=
           std::string::npos);
+    // More threads than cores: run, but said.
+    const unsigned cores = std::thread::hardware_concurrency();
+    if (cores > 0) {
+      CHECK(runs(fmt::format("--threads {} --out {}", cores + 1, (dir / "o9").string())));
+      CHECK(read_text(log).find(fmt::format("tilth: warning: --threads {} is more than the {} cores here", cores + 1, cores)) !=
+            std::string::npos);
+    }
+    // `tilth plugins` names the search folders that are missing and the files it could not load.
+    std::ofstream(dir / "empty.so").close();
+    const std::string path = "TILTH_PLUGIN_PATH=" + dir.string() + ":" + (dir / "no_such_folder").string() + " ";
+    REQUIRE(std::system((path + tilth_cli.string() + " plugins > " + log + " 2>&1").c_str()) == 0);
+    CHECK(read_text(log).find((dir / "no_such_folder").string() + "  (not a folder here: skipped)") != std::string::npos);
+    CHECK(read_text(log).find("not loaded:") != std::string::npos);
+    CHECK(read_text(log).find("empty.so") != std::string::npos);
     // Help is help, not an unknown option.
     REQUIRE(std::system((tilth_cli.string() + " run --help > " + log + " 2>&1").c_str()) == 0);
     CHECK(read_text(log).find("--set key.path=value") != std::string::npos);

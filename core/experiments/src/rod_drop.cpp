@@ -403,6 +403,13 @@ ExperimentResult run_rod(const ResolvedParameters& p, std::uint64_t seed, const 
   observables.push_back(single("insertion_depth", surface_height - tip_of(body).z(), "m"));
   // Still moving at the limit: the rod would have gone deeper, so the depth is a lower bound.
   if (stop_reason != "at_rest") observables.back().estimate.lower_bound = true;
+  // Depth is measured from the bed's mean surface: a rod held by the grains standing above it
+  // stops with its tip above that height, and the depth is negative.
+  if (observables.back().estimate.value < 0.0)
+    result.notes.push_back(fmt::format("the rod's tip stopped {:.3g} m above the bed's mean surface height ({:.4g} m): it did not "
+                                       "penetrate the bed, and insertion_depth is negative (a bed of few or large grains has a rough "
+                                       "surface; a heavier rod or a higher drop goes in)",
+                                       -observables.back().estimate.value, surface_height));
   if (std::isfinite(peak)) observables.push_back(single("peak_deceleration", peak, "m/s^2"));
   if (stop_reason == "at_rest") observables.push_back(single("time_to_rest", quiet_since - impact_time, "s"));
   else

@@ -60,7 +60,9 @@ constexpr double cloud_packing = 0.25;  // solid fraction of the cloud the lump 
 
 std::vector<ParameterSpec> slope_parameters() {
   auto specs = soil_model_parameters();
-  ParameterSpec rate = positive_parameter("tilt_rate", "deg/s", 0.5, 90.0, "tilting rate of the plate (paper: gradual; 0.5 deg/s)");
+  // From 0.05 deg/s: a tilt to 60 deg then takes 1,200 s simulated, ten times the paper's rate;
+  // slower, a run has no end a user would wait for.
+  ParameterSpec rate = number_parameter("tilt_rate", "deg/s", 0.5, 0.05, 90.0, "tilting rate of the plate (paper: gradual; 0.5 deg/s)");
   rate.condition = true;
   specs.push_back(rate);
   ParameterSpec initial = number_parameter("initial_angle", "deg", 0.0, 0.0, 80.0, "plate angle while the lump settles, where tilting starts");
@@ -374,7 +376,7 @@ ExperimentResult run_slope(const ResolvedParameters& p, std::uint64_t seed, cons
     result.notes.push_back(fmt::format("when the lump moved its base spheres' contact points slipped at only {:.0f} % of its speed: it "
                                        "rolled or sheared over a base that held rather than slid, so static_friction = tan(sliding_angle) "
                                        "bounds the soil-steel friction from below rather than measuring it",
-                                       100.0 * base_slip_share));
+                                       std::max(0.0, 100.0 * base_slip_share)));  // no "-0 %"
   result.record.observables.push_back(single("sliding_angle", sliding_angle, "deg"));
   result.record.observables.push_back(single("static_friction", std::tan(sliding_angle * degree), "1"));
   for (auto& o : result.record.observables) o.estimate.lower_bound = censored;

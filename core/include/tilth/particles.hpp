@@ -37,10 +37,15 @@ class ParticleStore {
   // Appends a solid sphere; returns its slot. The id is the next unused one.
   std::size_t add(const Vec3& at, double sphere_radius, double density, MaterialId material_id,
                   const Vec3& initial_velocity = Vec3::Zero());
-  // Removes the particles whose `remove[slot]` is true, keeping the order of the others.
+  // Removes the particles whose `remove[slot]` is true, keeping the order of the others; throws
+  // tilth::Error unless the mask has one entry per particle.
   void remove_if(const std::vector<bool>& remove);
-  // Reorders slots so that new slot k holds old slot order[k].
+  // Reorders slots so that new slot k holds old slot order[k]; throws tilth::Error unless
+  // `order` is a permutation of the slots.
   void permute(const std::vector<std::size_t>& order);
+  // Throws tilth::Error naming the first array whose length differs from the particle count
+  // (the arrays are public: a push_back or pop_back on one breaks the store).
+  void require_consistent() const;
 
   [[nodiscard]] double kinetic_energy() const;  // J, translational + rotational
   [[nodiscard]] double max_speed() const;       // m/s

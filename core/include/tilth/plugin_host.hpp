@@ -61,6 +61,9 @@ class PluginHost {
   [[nodiscard]] std::vector<std::string> particle_source_names() const;
   // Plugin file names (or "built-in") that registered each name.
   [[nodiscard]] std::string origin_of_contact_model(const std::string& name) const;
+  // Why each .so file the search found could not be loaded (not a plugin, another ABI, ...), in
+  // the order met; a search skips such files and goes on.
+  [[nodiscard]] const std::vector<std::string>& search_failures() const { return search_failures_; }
 
   // The installed plugin folder (relative to the core library's own location).
   [[nodiscard]] static std::filesystem::path installed_plugin_directory();
@@ -87,6 +90,7 @@ class PluginHost {
   std::vector<std::shared_ptr<LoadedPlugin>> plugins_;
   std::vector<std::filesystem::path> extra_directories_;
   std::vector<std::filesystem::path> scanned_files_;
+  std::vector<std::string> search_failures_;
 };
 
 }  // namespace tilth

@@ -117,6 +117,8 @@ class Simulation {
   // add_particle. Radii and materials are read by every step's forces and by the contact search:
   // a radius below the smallest the time step was sized for, or a material absent at set-up, is
   // refused at the next step() or run() call (or, changed by an observer, at the next rebuild).
+  // A radius changed between step() or run() calls is searched with at the next step; one an
+  // observer changes, at the next rebuild. The arrays must keep one length (remove_if, permute).
   // After step() or run() throws, the simulation is half-way through a step: do not step it on.
   [[nodiscard]] ParticleStore& particles() { return particles_; }
   [[nodiscard]] const ParticleStore& particles() const { return particles_; }
@@ -125,7 +127,8 @@ class Simulation {
   [[nodiscard]] double time_step() const { return time_step_; }
   // The longest step (s) a sphere of `material` and `radius` (m) allows, as initialise() sizes
   // the step: the Rayleigh fraction (unless time_step is fixed) and each model's critical step.
-  // A particle added after set-up joins where time_step() is no longer than this.
+  // A particle added after set-up joins where time_step() is no longer than this. Throws for a
+  // material id out of range or a radius not positive and finite.
   [[nodiscard]] double time_step_needed(MaterialId material, double radius) const;
   // The Rayleigh time (s) of the smallest sphere set up for (after initialise()): a fixed
   // time_step above it is beyond explicit DEM's stability, and callers should say so.

@@ -10,7 +10,7 @@
 
 namespace tilth::calibration::cli {
 
-Arguments::Arguments(std::string_view verb, std::span<const std::string> args, std::vector<OptionSpec> spec)
+Arguments::Arguments(std::string_view verb, std::span<const std::string> args, std::vector<OptionSpec> spec, Positional positional)
     : verb_(verb), spec_(std::move(spec)) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
@@ -48,6 +48,13 @@ Arguments::Arguments(std::string_view verb, std::span<const std::string> args, s
       if (inline_value) throw UsageError(fmt::format("{}: option --{} takes no value", verb_, name));
       values_[name] = "";
     }
+  }
+  if (!help_ && positional_.size() > positional.most) {
+    std::string extra;
+    for (std::size_t i = positional.most; i < positional_.size(); ++i) extra += fmt::format("{}'{}'", extra.empty() ? "" : ", ", positional_[i]);
+    const char* plural = positional_.size() - positional.most > 1 ? "s" : "";
+    throw UsageError(positional.most == 0 ? fmt::format("{}: unexpected argument{} {} (it takes options only)", verb_, plural, extra)
+                                          : fmt::format("{}: {} is expected; unexpected argument{} {}", verb_, positional.what, plural, extra));
   }
 }
 

@@ -3,6 +3,7 @@
 // Command-line plumbing shared by the tilth-calibrate verbs: option parsing, usage errors
 // (exit status 2) and the small value parsers the options need.
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -28,10 +29,19 @@ struct OptionSpec {
   std::string help;
 };
 
-// "--name value", "--name=value" and "--flag"; every option at most once.
+// The words a verb takes besides its options: at most `most`, which `what` describes for the
+// error ("one twin folder"). A word beyond them is refused, not ignored: a verb run without
+// what its user meant to say may simulate for hours.
+struct Positional {
+  std::size_t most = 0;
+  std::string what;
+};
+
+// "--name value", "--name=value" and "--flag"; every option at most once; positional words
+// up to `positional.most` (checked unless --help is asked for).
 class Arguments {
 public:
-  Arguments(std::string_view verb, std::span<const std::string> args, std::vector<OptionSpec> spec);
+  Arguments(std::string_view verb, std::span<const std::string> args, std::vector<OptionSpec> spec, Positional positional = {});
 
   bool help_requested() const { return help_; }
   bool has(std::string_view name) const;

@@ -75,7 +75,6 @@ int anova(Arguments raw) {
                args.option_help());
     return 0;
   }
-  if (!args.positional().empty()) throw UsageError(fmt::format("anova: unexpected argument '{}'", args.positional()[0]));
   const std::string data_file = args.required("data");
   const std::vector<std::string> names = cli::split_list(args.required("factors"));
   const std::string response = args.required("response");

@@ -29,7 +29,8 @@ int design(Arguments raw) {
                              {"names", true, "factor names for actual-level columns, e.g. G,C,E,A"},
                              {"low", true, "actual low levels (coded -1), comma list in --names order"},
                              {"high", true, "actual high levels (coded +1), comma list in --names order"},
-                             {"csv", true, "output CSV (default: standard output)"}});
+                             {"csv", true, "output CSV (default: standard output)"}},
+                            {1, "one design kind (pb, bbd, ccd, lhs or factorial)"});
   const std::string usage =
       "usage: tilth-calibrate design pb|bbd|ccd|lhs|factorial --factors N [--center N] [--runs N] [--seed S] --csv OUT.csv\n";
   if (args.help_requested()) {

@@ -55,20 +55,28 @@ struct SimulatorSession {
   fs::path suite_file;
 };
 
+// The simulator options that do not go together, refused before anything is written.
+void check_simulator_options(const std::string& kind, const std::optional<std::string>& suite_file, double seed_noise) {
+  if (kind == "analytic") {
+    if (suite_file) throw cli::UsageError("--suite applies to --simulator dem");
+    return;
+  }
+  if (kind != "dem") throw cli::UsageError(fmt::format("--simulator must be dem or analytic, not '{}'", kind));
+  if (seed_noise != 1.0) throw cli::UsageError("--seed-noise applies to --simulator analytic (a DEM run's noise is its own)");
+}
+
 // `seed_noise`: the stand-in's seed-to-seed noise as a multiple of its own (analytic only).
 SimulatorSession open_simulator(const std::string& kind, const std::optional<std::string>& suite_file, const fs::path& store_directory,
                                 int jobs, bool quiet, double seed_noise = 1.0, bool retry_failed = false) {
+  check_simulator_options(kind, suite_file, seed_noise);
   SimulatorSession s;
   s.kind = kind;
   if (kind == "analytic") {
-    if (suite_file) throw cli::UsageError("--suite applies to --simulator dem");
     s.simulator = std::make_unique<dx::StandInSimulator>(seed_noise);
     s.suite.runs_per_dimension = 10;
     s.suite.min_runs = 20;
     return s;
   }
-  if (kind != "dem") throw cli::UsageError(fmt::format("--simulator must be dem or analytic, not '{}'", kind));
-  if (seed_noise != 1.0) throw cli::UsageError("--seed-noise applies to --simulator analytic (a DEM run's noise is its own)");
   fs::create_directories(store_directory);
   s.suite_file = suite_file ? fs::path(*suite_file) : campaign::write_embedded_suite(store_directory / "suite");
   s.suite = campaign::load_diagnosis_suite(s.suite_file);
@@ -362,6 +370,32 @@ struct TwinSetup {
 
 json::Value read_json(const fs::path& file) { return json::parse(read_text_file(file), file.string()); }
 
+// What a diagnosis.json records of the measurement file it diagnosed: FNV-1a (64 bits) of its
+// text, enough to tell another case's or suite's measurements apart (no defence against forgery).
+std::string measurements_digest(const fs::path& file) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const unsigned char c : read_text_file(file)) h = (h ^ c) * 1099511628211ull;
+  return fmt::format("fnv1a64:{:016x}", h);
+}
+
+// For a diagnosis.json written before measurements_digest was recorded (every committed
+// suite's): whether each measurement it records is in the case's file, of the same experiment,
+// observable and value (written with all their digits, so another case's or suite's differ).
+bool records_these_measurements(const json::Value& root, const fs::path& measurements_file) {
+  const ex::ObservableFile file = ex::read_observable_file(measurements_file);
+  for (const auto& m : root.at("measurements").items("measurements")) {
+    const std::string label = m.at("observable").as_string("observable");
+    const std::string experiment = label.substr(0, label.find_first_of("[/"));
+    const std::string name = label.substr(label.rfind('/') + 1);
+    const double value = m.at("value").as_number("value");
+    bool found = false;
+    for (const auto& record : file.records)
+      for (const auto& o : record.observables) found = found || (record.experiment == experiment && o.name == name && o.estimate.value == value);
+    if (!found) return false;
+  }
+  return true;
+}
+
 // Whether a twin.json's measurement files give the sd of their repeats (the eighteenth session
 // on) or, written before, the instrument's sd; without repeats the two are the same.
 bool holds_sd_of_repeats(const json::Value& twin) {
@@ -372,19 +406,24 @@ bool holds_sd_of_repeats(const json::Value& twin) {
 }
 
 // Why `folder/report/diagnosis.json` is no current diagnosis of the case's measurements, or
-// empty when it is one: missing, older than the measurements, of another method revision, or
-// (given `settings`) made with other options.
+// empty when it is one: missing, of other measurements (drawn again since, or copied from
+// another case or suite), of another method revision, or (given `settings`) made with other
+// options. By content, not by file times: a git checkout gives every file the time it was
+// written out, so a committed suite's diagnoses may look older than its measurements.
 std::string stale_because(const fs::path& folder, const fs::path& report, const json::Value* settings) {
   const fs::path file = folder / report / "diagnosis.json";
   if (!fs::exists(file)) return "not diagnosed";
-  // Not newer (file times have a few milliseconds' grain): a diagnosis of the measurements it
-  // read is written seconds after them.
-  if (fs::last_write_time(file) <= fs::last_write_time(folder / "measurements.yaml")) return "older than the case's measurements";
   try {
     const json::Value root = read_json(file);
     const json::Value* revision = root.find("method_revision");
     if (!revision || revision->kind() != json::Value::Kind::number || revision->as_number("method_revision") != dx::method_revision)
       return fmt::format("not of method revision {}", dx::method_revision);
+    // The record says whose measurements it diagnosed.
+    const fs::path measured = folder / "measurements.yaml";
+    const json::Value* digest = root.find("measurements_digest");
+    if (digest ? digest->kind() != json::Value::Kind::string || digest->as_string("measurements_digest") != measurements_digest(measured)
+               : !records_these_measurements(root, measured))
+      return "a diagnosis of other measurements than the case's (copied from another case or suite?)";
     const json::Value* then = root.find("settings");
     if (settings && !(then && *then == *settings)) return "made with other options";
   } catch (const std::exception& e) {
@@ -479,17 +518,20 @@ int twin_generate(std::span<const std::string> raw) {
                                    out.string(), differs));
     if (!suite_file && !suite_then.empty()) suite_file = suite_then;
   }
-  fs::create_directories(out);
+  // Every argument checked before the folder is made: a refused command leaves none behind.
   const double seed_noise = seed_noise_option(args);
-  SimulatorSession session = open_simulator(simulator_kind, suite_file, out, args.integer("jobs", default_jobs(), 1, 4096),
-                                            args.flag("quiet"), seed_noise, args.flag("retry-failed"));
-  if (const auto list = args.value("candidates")) options.effects = effect_list(*list, session.simulator->effects());
+  check_simulator_options(simulator_kind, suite_file, seed_noise);
+  const int jobs = args.integer("jobs", default_jobs(), 1, 4096);
+  // Both simulators' catalog (StandInSimulator::effects, DemSimulator::effects).
+  if (const auto list = args.value("candidates")) options.effects = effect_list(*list, dx::effect_catalog());
+  fs::create_directories(out);
+  SimulatorSession session = open_simulator(simulator_kind, suite_file, out, jobs, args.flag("quiet"), seed_noise, args.flag("retry-failed"));
   // DEM truths go to a run store of their own under sealed/, beside the answers: the folder's
   // runs.sqlite, which twin diagnose opens, then holds design runs only.
   std::optional<SimulatorSession> truths;
   if (session.runner)
-    truths.emplace(open_simulator(simulator_kind, session.suite_file.string(), out / "sealed", args.integer("jobs", default_jobs(), 1, 4096),
-                                  args.flag("quiet"), seed_noise, args.flag("retry-failed")));
+    truths.emplace(open_simulator(simulator_kind, session.suite_file.string(), out / "sealed", jobs, args.flag("quiet"), seed_noise,
+                                  args.flag("retry-failed")));
   const auto cases = dx::generate_twins(*session.simulator, options, truths ? truths->simulator.get() : nullptr);
   const auto sd = dx::twin_measurement_sd(*session.simulator, options);
   json::Value answers = json::Value::array();
@@ -550,10 +592,13 @@ int twin_generate(std::span<const std::string> raw) {
   return 0;
 }
 
+// `measured`: the measurement file, whose digest the diagnosis.json records.
 dx::Diagnosis run_diagnosis(dx::EmulatorSet& emulators, const std::vector<dx::Measurement>& measurements, const dx::DiagnosisOptions& options,
-                            bool confirm, const fs::path& out, std::uint64_t seed, const std::vector<std::string>& input_notes) {
+                            bool confirm, const fs::path& out, std::uint64_t seed, const std::vector<std::string>& input_notes,
+                            const fs::path& measured) {
   dx::Diagnosis d = dx::diagnose(emulators, measurements, options);
   d.input_notes = input_notes;
+  d.measurements_digest = measurements_digest(measured);
   d.settings.set("confirm", json::Value(confirm));
   if (confirm) dx::confirm(emulators, d, seed + 424242);
   if (!dx::confirmation_agrees(d))
@@ -564,20 +609,22 @@ dx::Diagnosis run_diagnosis(dx::EmulatorSet& emulators, const std::vector<dx::Me
 }
 
 int twin_diagnose(std::span<const std::string> raw) {
+  // The simulator, its suite and seed noise are twin generate's (twin.json): not options here.
   auto spec = diagnosis_option_specs();
+  std::erase_if(spec, [](const cli::OptionSpec& o) { return o.name == "simulator" || o.name == "suite" || o.name == "seed-noise"; });
   spec.push_back({"ablation", false, "also diagnose each case from its repose-angle measurements alone"});
   spec.push_back({"no-confirm", false, "skip the confirmatory simulations"});
   spec.push_back({"resume", false, "keep the cases already diagnosed (their diagnosis.json written after measurements.yaml)"});
-  const cli::Arguments args("twin diagnose", raw, spec);
+  const cli::Arguments args("twin diagnose", raw, spec, {1, "one twin folder"});
   if (args.help_requested()) {
-    fmt::print("usage: tilth-calibrate twin diagnose DIR [--ablation] [--resume] [--jobs N]\n{}", args.option_help());
+    fmt::print("usage: tilth-calibrate twin diagnose DIR [--ablation] [--resume] [--jobs N]\n"
+               "(the simulator, suite and seed noise are the ones twin generate used, from DIR/twin.json)\n{}",
+               args.option_help());
     return 0;
   }
   if (args.positional().size() != 1) throw cli::UsageError("twin diagnose: give the twin folder");
   const fs::path directory = args.positional()[0];
   const TwinSetup setup = read_setup(directory);
-  if (args.has("simulator") || args.has("suite") || args.has("seed-noise"))
-    throw cli::UsageError("twin diagnose: the simulator is the one twin generate used (twin.json)");
   SimulatorSession session = open_simulator(setup.simulator, setup.suite.empty() ? std::nullopt : std::optional<std::string>(setup.suite), directory,
                                             args.integer("jobs", default_jobs(), 1, 4096), args.flag("quiet"), setup.seed_noise,
                                             args.flag("retry-failed"));
@@ -609,7 +656,8 @@ int twin_diagnose(std::span<const std::string> raw) {
     std::vector<std::string> notes;
     const auto measurements = read_measurements(folder / "measurements.yaml", ids, {}, {}, notes, setup.sd_of_repeats);
     const auto t0 = std::chrono::steady_clock::now();
-    const auto d = run_diagnosis(emulators, measurements, options, !args.flag("no-confirm"), folder / "diagnosis", options.seed, notes);
+    const auto d = run_diagnosis(emulators, measurements, options, !args.flag("no-confirm"), folder / "diagnosis", options.seed, notes,
+                                 folder / "measurements.yaml");
     fmt::print("{}: {} ({:.1f} s)\n", folder.filename().string(), dx::verdict_label(d.verdict),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     if (args.flag("ablation")) {
@@ -617,7 +665,7 @@ int twin_diagnose(std::span<const std::string> raw) {
       for (const auto& m : measurements)
         if (m.id.observable == "repose_angle") repose.push_back(m);
       if (repose.empty()) throw InputError(fmt::format("{}: no repose_angle measurement for the ablation", folder.string()));
-      const auto a = run_diagnosis(emulators, repose, ablation, false, folder / "ablation", options.seed, notes);
+      const auto a = run_diagnosis(emulators, repose, ablation, false, folder / "ablation", options.seed, notes, folder / "measurements.yaml");
       fmt::print("{}: repose angle alone: {}\n", folder.filename().string(), dx::verdict_label(a.verdict));
     }
   }
@@ -626,13 +674,14 @@ int twin_diagnose(std::span<const std::string> raw) {
 }
 
 int twin_score(std::span<const std::string> raw) {
-  const cli::Arguments args("twin score", raw, {{"out", true, "where the score goes (default DIR/score)"}});
+  const cli::Arguments args("twin score", raw, {{"out", true, "where the score goes (default DIR/score)"}}, {1, "one twin folder"});
   if (args.help_requested()) {
     fmt::print("usage: tilth-calibrate twin score DIR [--out DIR]\n{}", args.option_help());
     return 0;
   }
   if (args.positional().size() != 1) throw cli::UsageError("twin score: give the twin folder");
   const fs::path directory = args.positional()[0];
+  read_setup(directory);  // "not a twin folder", as twin diagnose says, rather than a missing answers.json
   const fs::path out = args.value("out").value_or((directory / "score").string());
   const json::Value answers = read_json(directory / "sealed" / "answers.json");
   std::vector<dx::TwinOutcome> outcomes;
@@ -797,7 +846,7 @@ int diagnose(Arguments raw) {
   spec.push_back({"out", true, "output folder: report.md/html, diagnosis.json, figures, the run store (required)"});
   spec.push_back({"only", true, "comma-separated observables (names or labels) to use; default all measured"});
   spec.push_back({"no-confirm", false, "skip the confirmatory simulations at the optima"});
-  const cli::Arguments args("diagnose", rest, spec);
+  const cli::Arguments args("diagnose", rest, spec, {1, "one measurement file"});
   if (args.help_requested()) {
     fmt::print("usage: tilth-calibrate diagnose MEASUREMENTS.yaml --out DIR [--simulator dem|analytic] [--suite FILE] [--sd OBSERVABLE=VALUE]...\n{}",
                args.option_help());
@@ -819,7 +868,7 @@ int diagnose(Arguments raw) {
       throw cli::UsageError(fmt::format("--only: '{}' is none of the measured observables (names or labels)", name));
   const dx::DiagnosisOptions options = diagnosis_options(args, session);
   dx::EmulatorSet emulators(*session.simulator, options);
-  const auto d = run_diagnosis(emulators, measurements, options, !args.flag("no-confirm"), out, options.seed, notes);
+  const auto d = run_diagnosis(emulators, measurements, options, !args.flag("no-confirm"), out, options.seed, notes, args.positional()[0]);
   fmt::print("{}: {}\nreport: {}\n", dx::verdict_label(d.verdict), d.verdict.explanation, (out / "report.md").string());
   print_run_counts(session);
   return 0;

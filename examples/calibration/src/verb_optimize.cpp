@@ -34,7 +34,6 @@ int optimize(Arguments raw) {
                args.option_help());
     return 0;
   }
-  if (!args.positional().empty()) throw UsageError(fmt::format("optimize: unexpected argument '{}'", args.positional()[0]));
   const std::string model_file = args.required("model");
   if (!args.has("target")) throw UsageError("optimize: option --target is required");
   const PolynomialModel model = polynomial_from_json(json::read_file(model_file), model_file);

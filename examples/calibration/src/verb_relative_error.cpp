@@ -27,8 +27,6 @@ int relative_error(Arguments raw) {
                args.option_help());
     return 0;
   }
-  if (!args.positional().empty())
-    throw UsageError(fmt::format("relative-error: unexpected argument '{}'", args.positional()[0]));
   const std::string data = args.required("data");
   const std::string response = args.required("response");
   if (!args.has("measured")) throw UsageError("relative-error: option --measured is required");

@@ -23,9 +23,41 @@
 #include "runner.hpp"
 #include "store.hpp"
 #include "tilth_calibrate/csv.hpp"
+#include "tilth_calibrate/errors.hpp"
 #include "verbs.hpp"
 
 namespace tilth::calibration::verbs {
+
+namespace {
+
+// Set once the warning below is given, so that the run-one children of `run` (which inherit
+// the environment) do not give it again for every run.
+constexpr const char* oversubscribed_warned = "TILTH_CALIBRATE_OVERSUBSCRIBED_WARNED";
+
+// More DEM threads at once than the machine has cores: the runs take turns on the cores and
+// each goes far slower. Said once, on stderr; the command goes on.
+void warn_if_oversubscribed(std::string_view verb, std::string_view what, long long threads_at_once) {
+  const unsigned cores = std::thread::hardware_concurrency();  // 0: not known
+  if (cores == 0 || threads_at_once <= static_cast<long long>(cores) || std::getenv(oversubscribed_warned)) return;
+  fmt::print(stderr, "{}: warning: {} = {} DEM threads at once, more than this machine's {} cores: the runs take turns on them and go far "
+                     "slower (give at most {} in all)\n",
+             verb, what, threads_at_once, cores, cores);
+  ::setenv(oversubscribed_warned, "1", 1);
+}
+
+// run-one's --out, checked before the simulation rather than found unwritable after it: a
+// file name (not a folder) in a folder that exists (run-one makes no folders; its write goes
+// through FILE.part and a rename, write_text_file).
+void check_output_file(const std::filesystem::path& out) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(out, ec))
+    throw InputError(fmt::format("{}: is a folder; give the name of the observable file to write", out.string()));
+  const std::filesystem::path parent = out.parent_path().empty() ? std::filesystem::path(".") : out.parent_path();
+  if (!std::filesystem::is_directory(parent, ec))
+    throw InputError(fmt::format("{}: the folder {} does not exist (run-one makes no folders)", out.string(), parent.string()));
+}
+
+}  // namespace
 
 int run_one(Arguments raw) {
   // --set repeats, which cli::Arguments does not allow: take the --set pairs out first.
@@ -52,8 +84,12 @@ int run_one(Arguments raw) {
     return 0;
   }
   const std::filesystem::path out = args.required("out");
-  const std::string text = campaign::run_in_process(args.required("experiment"), settings, args.seed("seed", 1), !args.flag("quiet"),
-                                                    args.integer("threads", 1, 1, 4096));
+  const std::string experiment = args.required("experiment");
+  const std::uint64_t seed = args.seed("seed", 1);
+  const int threads = args.integer("threads", 1, 1, 4096);
+  check_output_file(out);
+  warn_if_oversubscribed("run-one", fmt::format("--threads {}", threads), threads);
+  const std::string text = campaign::run_in_process(experiment, settings, seed, !args.flag("quiet"), threads);
   write_text_file(out, text);  // complete or absent (a temporary renamed)
   return 0;
 }
@@ -67,12 +103,12 @@ int run(Arguments raw) {
                              {"retry-failed", false, "simulate again the runs stored as failed (a failed steepest-ascent step is otherwise final)"},
                              {"stop-after", true, "screening, steepest, box-behnken or optimum"},
                              {"full", false, "without a campaign file: the paper's campaign at paper scale (paper_full.yaml)"},
-                             {"quiet", false, "no progress display (notes and warnings are still printed)"}});
+                             {"quiet", false, "no progress display (notes and warnings are still printed)"}},
+                            {1, "at most one campaign file"});
   if (args.help_requested()) {
     fmt::print("usage: tilth-calibrate run [CAMPAIGN.yaml] --out DIR [--jobs N] [--threads T] [--resume]\n{}", args.option_help());
     return 0;
   }
-  if (args.positional().size() > 1) throw cli::UsageError("run: at most one campaign file");
   const std::filesystem::path out = args.required("out");
   campaign::DriverOptions options;
   options.out = out;
@@ -84,6 +120,10 @@ int run(Arguments raw) {
   const int threads = args.integer("threads", 1, 1, 4096);
   campaign::MpiSession mpi;
   if (mpi.worker()) return mpi.serve(threads);  // ranks > 0 run simulations until rank 0 is done
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = args.integer("jobs", std::max(1, cores / threads), 1, 4096);
+  // Under MPI each rank runs one simulation at a time on its own machine: --jobs is not used.
+  if (mpi.ranks() <= 1) warn_if_oversubscribed("run", fmt::format("--jobs {} x --threads {}", jobs, threads), static_cast<long long>(jobs) * threads);
 
   if (!args.positional().empty() && args.flag("full"))
     throw cli::UsageError("run: --full chooses the embedded paper-scale campaign; with a campaign file the file sets the scale");
@@ -109,8 +149,6 @@ int run(Arguments raw) {
   campaign::ProgressDisplay display(args.flag("quiet"));
   if (interrupted > 0) display.message(fmt::format("{} run(s) were in flight when the campaign stopped; they are redone", interrupted));
   if (retried > 0) display.message(fmt::format("{} run(s) stored as failed are simulated again (--retry-failed)", retried));
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int jobs = args.integer("jobs", std::max(1, cores / threads), 1, 4096);
   std::unique_ptr<campaign::Executor> executor = mpi.ranks() > 1 ? mpi.executor()
                                                                  : std::make_unique<campaign::ProcessExecutor>(jobs, out / "scratch", threads);
   display.message(fmt::format("campaign {} ({}): {}", c.name, file.string(), executor->describe()));

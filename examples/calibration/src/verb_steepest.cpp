@@ -34,7 +34,6 @@ int steepest(Arguments raw) {
     fmt::print("usage: tilth-calibrate steepest --model MODEL.json --step S --json PATH.json\n{}", args.option_help());
     return 0;
   }
-  if (!args.positional().empty()) throw UsageError(fmt::format("steepest: unexpected argument '{}'", args.positional()[0]));
   const std::string model_file = args.required("model");
   const PolynomialModel model = polynomial_from_json(json::read_file(model_file), model_file);
 

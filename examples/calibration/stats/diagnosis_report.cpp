@@ -87,6 +87,7 @@ json::Value to_json(const Diagnosis& d) {
   root.set("method_revision", json::Value(method_revision));
   root.set("settings", d.settings);
   root.set("input_notes", strings(d.input_notes));
+  if (!d.measurements_digest.empty()) root.set("measurements_digest", json::Value(d.measurements_digest));
   json::Value observables = json::Value::array();
   for (const auto& o : d.observables) observables.push_back(json::Value(o.label()));
   root.set("observables", observables);

@@ -303,6 +303,9 @@ struct Diagnosis {
   // What the diagnosis assumed of its input (an sd given with --sd, a condition not compared,
   // a measurement not used), for the report and the JSON.
   std::vector<std::string> input_notes;
+  // A digest of the measurement file's text it diagnosed (empty: not known), so that a
+  // diagnosis copied beside other measurements is not taken for theirs.
+  std::string measurements_digest;
   std::vector<ObservableId> observables;  // all the simulator gives
   std::vector<Measurement> measurements;  // what was measured (a subset)
   std::vector<int> measured_columns;      // their columns in observables
