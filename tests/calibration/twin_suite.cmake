@@ -155,11 +155,13 @@ file(READ "${repeat_dir}/case-001/diagnosis/diagnosis.json" older_diagnosis)
 if(older_diagnosis MATCHES "\"sd_from_repeats\": true" OR NOT older_diagnosis MATCHES "give an instrument's sd")
   message(FATAL_ERROR "an older twin folder's sd was taken as that of the repeats:\n${older_diagnosis}")
 endif()
-# A diagnosis older than its case's measurements (drawn again) is not scored (a second's wait:
-# the diagnosis above was written moments ago).
+# Measurements newer than their diagnosis but the same (a fresh clone gives every file its
+# checkout time) are still the diagnosed ones: scored. Measurements drawn again are not.
 execute_process(COMMAND ${CMAKE_COMMAND} -E sleep 1.1)
 file(TOUCH "${repeat_dir}/case-001/measurements.yaml")
-expect_refused("scoring a diagnosis older than its measurements" "older than the case's measurements"
+run_step(${PROGRAM} twin score "${repeat_dir}")
+file(APPEND "${repeat_dir}/case-001/measurements.yaml" "# drawn again\n")
+expect_refused("scoring a diagnosis of other measurements" "a diagnosis of other measurements"
                ${PROGRAM} twin score "${repeat_dir}")
 expect_refused("generating into an older twin folder with repeats" "differs in: sd_of_repeats"
                ${PROGRAM} twin generate --simulator analytic --repeats 3 --cases 1 --seed 424242 --out "${repeat_dir}")
