@@ -509,11 +509,13 @@ Scene read_scene(YAML::Node root, const std::string& name, const fs::path& base,
 
   // Without particles there is nothing to step: said at the key (the set-up would say it without a line).
   if (!top.has("particles")) top.fail("no 'particles': a scene needs at least one particle source");
-  if (auto section = top.optional("particles")) {
-    if (section->items().empty()) section->fail("no particle source is given: a scene needs at least one");
+  {
+    Reader section = top.child("particles");
+    std::vector<Reader> sources = section.items();
+    if (sources.empty()) section.fail("no particle source is given: a scene needs at least one");
     std::uint64_t source_index = 0;
     std::vector<MaterialId> particle_materials;
-    for (auto& entry : section->items()) {
+    for (auto& entry : sources) {
       Reader material_key = entry.child("material");
       const MaterialId material = material_of(material_key);
       // Every pair of materials that can touch needs an interaction: said here, at the particles'
