@@ -309,6 +309,9 @@ TEST_SUITE("cli") {
     };
     check_plain(run(dir, {"run", folder, "--out", (dir / "out").string(), "--quiet"}), folder + ": is a folder, not a campaign file");
     check_plain(run(dir, {"design", "pb", "--factors", "3", "--csv", folder}), folder + ": is a folder; give the name of a file to write");
+    const std::string unmade = (dir / "unmade" / "design.csv").string();
+    check_plain(run(dir, {"design", "pb", "--factors", "3", "--csv", unmade}),
+                unmade + ": the folder " + (dir / "unmade").string() + " does not exist");
     CHECK_FALSE(fs::exists(folder + ".part"));
     check_plain(run(dir, {"anova", "--data", folder, "--factors", "G,C", "--response", "Y"}), folder + ": is a folder, not a file");
     check_plain(run(dir, {"optimize", "--model", folder, "--target", "1"}), folder + ": is a folder, not a file");

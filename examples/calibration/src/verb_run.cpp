@@ -45,18 +45,6 @@ void warn_if_oversubscribed(std::string_view verb, std::string_view what, long l
   ::setenv(oversubscribed_warned, "1", 1);
 }
 
-// run-one's --out, checked before the simulation rather than found unwritable after it: a
-// file name (not a folder) in a folder that exists (run-one makes no folders; its write goes
-// through FILE.part and a rename, write_text_file).
-void check_output_file(const std::filesystem::path& out) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(out, ec))
-    throw InputError(fmt::format("{}: is a folder; give the name of the observable file to write", out.string()));
-  const std::filesystem::path parent = out.parent_path().empty() ? std::filesystem::path(".") : out.parent_path();
-  if (!std::filesystem::is_directory(parent, ec))
-    throw InputError(fmt::format("{}: the folder {} does not exist (run-one makes no folders)", out.string(), parent.string()));
-}
-
 }  // namespace
 
 int run_one(Arguments raw) {
@@ -87,7 +75,7 @@ int run_one(Arguments raw) {
   const std::string experiment = args.required("experiment");
   const std::uint64_t seed = args.seed("seed", 1);
   const int threads = args.integer("threads", 1, 1, 4096);
-  check_output_file(out);
+  require_writable_file(out);  // before the simulation, not found unwritable after it
   warn_if_oversubscribed("run-one", fmt::format("--threads {}", threads), threads);
   const std::string text = campaign::run_in_process(experiment, settings, seed, !args.flag("quiet"), threads);
   write_text_file(out, text);  // complete or absent (a temporary renamed)

@@ -161,13 +161,22 @@ std::string read_text_file(const std::filesystem::path& file) {
   return buffer.str();
 }
 
-void write_text_file(const std::filesystem::path& file, std::string_view text) {
-  // Through a temporary and a rename: a killed process leaves the old file or the new one,
-  // never half of one (resumed commands trust what they find). A folder is refused first: the
-  // rename over it would fail in the library's words and leave FILE.part behind.
+void require_writable_file(const std::filesystem::path& file) {
+  // A folder is refused here: the rename over it would fail in the library's words and leave
+  // FILE.part behind; a missing folder would read as "cannot open".
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec))
     throw InputError(fmt::format("{}: is a folder; give the name of a file to write", file.string()));
+  const std::filesystem::path parent = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
+  if (!std::filesystem::is_directory(parent, ec))
+    throw InputError(fmt::format("{}: the folder {} does not exist", file.string(), parent.string()));
+}
+
+void write_text_file(const std::filesystem::path& file, std::string_view text) {
+  // Through a temporary and a rename: a killed process leaves the old file or the new one,
+  // never half of one (resumed commands trust what they find).
+  require_writable_file(file);
+  std::error_code ec;
   const std::filesystem::path temporary = file.string() + ".part";
   std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
   if (!out) throw InputError(fmt::format("{}: cannot open the file for writing", file.string()));

@@ -44,6 +44,9 @@ std::string format_level(double value);
 std::optional<double> parse_number(std::string_view text);
 
 std::string read_text_file(const std::filesystem::path& file);
+// A name write_text_file can write: not a folder, in a folder that exists (it makes none).
+// Callers that compute for long check it first, so a bad name is refused before the work.
+void require_writable_file(const std::filesystem::path& file);
 // Whole or not at all (a temporary FILE.part renamed over FILE).
 void write_text_file(const std::filesystem::path& file, std::string_view text);
 
