@@ -8,11 +8,14 @@
 #include <tilth/shapes.hpp>
 #include <tilth/simulation.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <numbers>
+#include <optional>
+#include <stdexcept>
 #include <string>
 
 namespace {
@@ -24,16 +27,38 @@ struct Options {
   double speed = 0.1;      // m/s, tool speed
 };
 
-Options parse(int argc, char** argv) {
+constexpr const char* usage = "usage: soil_bin_draft [--particles N] [--settle S] [--drag S] [--speed V]\n";
+
+// A whole positive number or a positive finite one, else an error naming the option.
+double positive_number(const std::string& name, const char* text) {
+  char* end = nullptr;
+  const double value = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !(value > 0.0) || !std::isfinite(value))
+    throw std::runtime_error(name + " needs a positive number, not '" + text + "'");
+  return value;
+}
+
+// nullopt: --help was asked for.
+std::optional<Options> parse(int argc, char** argv) {
   Options options;
-  for (int k = 1; k + 1 < argc; k += 2) {
+  for (int k = 1; k < argc; ++k) {
     const std::string name = argv[k];
-    const char* value = argv[k + 1];
-    if (name == "--particles") options.particles = std::strtoul(value, nullptr, 10);
-    else if (name == "--settle") options.settle_s = std::strtod(value, nullptr);
-    else if (name == "--drag") options.drag_s = std::strtod(value, nullptr);
-    else if (name == "--speed") options.speed = std::strtod(value, nullptr);
-    else throw std::runtime_error("unknown option " + name);
+    if (name == "--help" || name == "-h") return std::nullopt;
+    if (name != "--particles" && name != "--settle" && name != "--drag" && name != "--speed")
+      throw std::runtime_error("unknown option " + name + "\n" + usage);
+    if (k + 1 >= argc) throw std::runtime_error(name + " needs a value\n" + usage);
+    const char* value = argv[++k];
+    const double x = positive_number(name, value);
+    if (name == "--particles") {
+      if (x != std::floor(x)) throw std::runtime_error("--particles needs a whole number, not '" + std::string(value) + "'");
+      options.particles = static_cast<std::size_t>(x);
+    } else if (name == "--settle") {
+      options.settle_s = x;
+    } else if (name == "--drag") {
+      options.drag_s = x;
+    } else {
+      options.speed = x;
+    }
   }
   return options;
 }
@@ -41,7 +66,12 @@ Options parse(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) try {
-  const Options options = parse(argc, argv);
+  const auto parsed = parse(argc, argv);
+  if (!parsed) {
+    std::fputs(usage, stdout);
+    return 0;
+  }
+  const Options& options = *parsed;
   tilth::Simulation simulation;  // finds the installed plugins by itself
   const auto soil = simulation.add_material({"soil", 2610.0, 1.15e7, 0.41});
   const auto steel = simulation.add_material({"steel_65mn", 7865.0, 7.9e10, 0.3});

@@ -592,6 +592,8 @@ records:
          "calibration[0].parameter", "steel_fricton", "'steel_fricton' is not a parameter of repose-funnel"},
         {"suite_observables", "observables: [sliding_angle]", "observables: sliding_angle", "groups[1].observables", "sliding_angle",
          "must be a non-empty list"},
+        {"suite_observable_twice", "observables: [sliding_angle]", "observables: [sliding_angle, sliding_angle]", "groups[1].observables",
+         "sliding_angle]", "'sliding_angle' is listed twice"},
     };
     for (const auto& c : suite_cases) {
       CAPTURE(c.name);

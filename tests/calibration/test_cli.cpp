@@ -502,4 +502,95 @@ TEST_SUITE("cli") {
     check_refused_and_redone();
     fs::remove_all(dir);
   }
+
+  TEST_CASE("diagnose: labels in --sd and --only, an --sd given twice, numbers out of range, no confirmation recorded as none") {
+    const fs::path dir = calibration_test::scratch_directory("cli-diagnose-inputs");
+    const auto measurements = [&](const std::string& funnel_sd, const std::string& funnel_value = "37.327") {
+      const fs::path file = dir / "m.yaml";
+      write_text_file(file, "source: physical\nrecords:\n"
+                            "  - experiment: repose-funnel\n    conditions: {particles: 1500}\n    observables:\n"
+                            "      repose_angle: {value: " + funnel_value + ", sd: " + funnel_sd + ", n: 1, unit: deg}\n"
+                            "  - experiment: rod-drop\n    conditions: {drop_height: 0.05}\n    observables:\n"
+                            "      insertion_depth: {value: 0.0153, sd: 6.0e-05, n: 1, unit: m}\n"
+                            "  - experiment: slope-friction\n    conditions: {}\n    observables:\n"
+                            "      sliding_angle: {value: 22.32, sd: 0.091, n: 1, unit: deg}\n");
+      return file.string();
+    };
+    const std::vector<std::string> quick = {"--simulator", "analytic", "--jobs", "1", "--candidates", "psd", "--bootstrap", "0", "--no-confirm", "--quiet"};
+    const std::string label = "repose-funnel[particles=1500]/repose_angle";
+    // A label holds '=' and ',': --sd splits at its last '=', --only at commas outside brackets.
+    Run r = run(dir, with({"diagnose", measurements("null"), "--out", (dir / "a").string(), "--sd", label + "=0.2"}, quick));
+    CHECK_MESSAGE(r.status == 0, r.err);
+    const json::Value a = json::parse(read_text_file(dir / "a" / "diagnosis.json"), "a");
+    CHECK(a.at("confirmation").kind() == json::Value::Kind::null);  // --no-confirm: no confirmation, not one that agreed
+    r = run(dir, with({"diagnose", measurements("0.153"), "--out", (dir / "b").string(), "--only", label + ",sliding_angle"}, quick));
+    CHECK_MESSAGE(r.status == 0, r.err);
+    CHECK(json::parse(read_text_file(dir / "b" / "diagnosis.json"), "b").at("measurements").items("measurements").size() == 2);
+    r = run(dir, with({"diagnose", measurements("0.153"), "--out", (dir / "c").string(), "--only", "bogus"}, quick));
+    CHECK(r.status == 2);
+    CHECK_MESSAGE(says(r, "--only: 'bogus' is none of the measured observables"), r.err);
+    r = run(dir, with({"diagnose", measurements("null"), "--out", (dir / "c").string(), "--sd", "repose_angle=0.2", "--sd", "repose_angle=9"}, quick));
+    CHECK(r.status == 2);
+    CHECK_MESSAGE(says(r, "--sd repose_angle is given twice"), r.err);
+    // Numbers whose squares overflow made NaN scores and a verdict from them.
+    r = run(dir, with({"diagnose", measurements("1e300"), "--out", (dir / "c").string()}, quick));
+    CHECK(r.status == 1);
+    CHECK_MESSAGE(says(r, "is out of range"), r.err);
+    r = run(dir, with({"diagnose", measurements("0.153", "1e300"), "--out", (dir / "c").string()}, quick));
+    CHECK(r.status == 1);
+    CHECK_MESSAGE(says(r, "is out of range"), r.err);
+    r = run(dir, with({"diagnose", measurements("0.153"), "--out", (dir / "c").string(), "--seed-noise", "1e200"}, quick));
+    CHECK(r.status == 2);
+    CHECK_MESSAGE(says(r, "--seed-noise must be between 0 and 1e6"), r.err);
+    r = run(dir, with({"diagnose", measurements("0.153"), "--out", (dir / "c").string(), "--retry-failed"}, quick));
+    CHECK(r.status == 2);
+    CHECK_MESSAGE(says(r, "--retry-failed applies to --simulator dem"), r.err);
+    // An output folder it cannot make, in the program's words.
+    r = run(dir, with({"diagnose", measurements("0.153"), "--out", (dir / "m.yaml" / "sub").string()}, quick));
+    CHECK(r.status == 1);
+    CHECK_MESSAGE(says(r, "cannot make this folder: " + (dir / "m.yaml").string() + " is a file"), r.err);
+    CHECK_MESSAGE(r.err.find("filesystem error") == std::string::npos, r.err);
+    fs::remove_all(dir);
+  }
+
+  TEST_CASE("twin: the suite's cases are twin.json's, every one answered; a partial ablation and no 'none' case are said so") {
+    const fs::path dir = calibration_test::scratch_directory("cli-twin-cases");
+    const fs::path suite = dir / "tw";
+    REQUIRE(run(dir, {"twin", "generate", "--simulator", "analytic", "--cases", "2", "--seed", "3", "--out", suite.string(), "--quiet"}).status == 0);
+    // A case folder left by an earlier draw of more cases.
+    fs::create_directories(suite / "case-003");
+    fs::copy_file(suite / "case-001" / "measurements.yaml", suite / "case-003" / "measurements.yaml");
+    Run r = run(dir, with({"twin", "diagnose", suite.string(), "--ablation"}, quick_twin_diagnosis));
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    CHECK_MESSAGE(says(r, (suite / "case-003").string() + " is not one of the suite's 2 cases"), r.err);
+    CHECK_FALSE(fs::exists(suite / "case-003" / "diagnosis"));
+    fs::remove_all(suite / "case-002" / "ablation");
+    r = run(dir, {"twin", "score", suite.string()});
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    CHECK_MESSAGE(says(r, "1 of 2 cases have no ablation"), r.err);
+    CHECK_MESSAGE(r.out.find("(of the 1 of 2 cases with an ablation)") != std::string::npos, r.out);
+    const json::Value summary = json::parse(read_text_file(suite / "score" / "summary.json"), "summary");
+    CHECK(summary.at("ablation_cases").as_number("ablation_cases") == 1);
+    if (summary.at("none_cases").as_number("none_cases") == 0) CHECK(summary.at("false_alarm").kind() == json::Value::Kind::null);
+    // Answers that do not cover the suite's cases, and a twin.json without its simulator.
+    const fs::path answers = suite / "sealed" / "answers.json";
+    const std::string all_answers = read_text_file(answers);
+    json::Value first_only = json::Value::array();
+    first_only.push_back(json::parse(all_answers, "answers").items("answers").front());
+    json::write_file(answers, first_only);
+    r = run(dir, {"twin", "score", suite.string()});
+    CHECK(r.status == 1);
+    CHECK_MESSAGE(says(r, answers.string() + ": holds 1 answers for the suite's 2 cases"), r.err);
+    write_text_file(answers, all_answers);
+    const fs::path setup = suite / "twin.json";
+    json::Value without = json::Value::object();
+    const json::Value recorded_setup = json::parse(read_text_file(setup), "twin.json");
+    for (const auto& [key, value] : recorded_setup.members())
+      if (key != "simulator") without.set(key, value);
+    json::write_file(setup, without);
+    r = run(dir, {"twin", "score", suite.string()});
+    CHECK(r.status == 1);
+    CHECK_MESSAGE(says(r, setup.string() + ": missing member 'simulator'"), r.err);
+    fs::remove_all(dir);
+  }
 }

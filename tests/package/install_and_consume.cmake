@@ -82,6 +82,19 @@ function(run_embedding what build_dir)
 endfunction()
 run_embedding("run the embedding example" ${WORK_DIR}/embedding)
 set(default_draft "${draft}")
+# Its options: --help prints the usage, an unknown or valueless option is refused (each used to
+# run the default 3,000-sphere job).
+run_step("embedding example --help" ${WORK_DIR}/embedding/soil_bin_draft --help)
+if(NOT step_output MATCHES "usage: soil_bin_draft")
+  message(FATAL_ERROR "soil_bin_draft --help printed no usage:\n${step_output}")
+endif()
+foreach(bad "--bogus" "--settle")
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env TILTH_PLUGIN_PATH= timeout 20 ${WORK_DIR}/embedding/soil_bin_draft --particles 150 ${bad}
+                  RESULT_VARIABLE bad_status OUTPUT_VARIABLE bad_output ERROR_VARIABLE bad_output)
+  if(NOT bad_status EQUAL 1)
+    message(FATAL_ERROR "soil_bin_draft --particles 150 ${bad}: exit ${bad_status}, expected 1:\n${bad_output}")
+  endif()
+endforeach()
 
 # A user who builds with -mavx2, where Eigen would align its fixed-size types to 32 bytes
 # instead of 16, must get the library's layout of its classes (tilth/types.hpp, the

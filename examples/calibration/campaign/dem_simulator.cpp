@@ -89,7 +89,10 @@ DiagnosisSuite load_diagnosis_suite(const std::filesystem::path& file) {
     if (!observables || !observables.IsSequence() || observables.size() == 0) r.fail(observables ? observables : node, key + ".observables", "must be a non-empty list");
     std::vector<std::string> names;
     for (const auto& o : observables) {
-      names.push_back(o.as<std::string>());
+      const auto name = o.as<std::string>();
+      // Twice would make two simulated observables of one measurement (blamed on the file).
+      if (std::find(names.begin(), names.end(), name) != names.end()) r.fail(o, key + ".observables", fmt::format("'{}' is listed twice", name));
+      names.push_back(name);
       try {
         (void)ex::observable_spec(experiment, names.back());
       } catch (const std::exception& e) {

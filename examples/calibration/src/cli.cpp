@@ -117,8 +117,18 @@ std::uint64_t Arguments::seed(std::string_view name, std::uint64_t fallback) con
 std::vector<std::string> split_list(std::string_view text) {
   std::vector<std::string> out;
   std::size_t start = 0;
+  // The next comma outside brackets: an observable's label (experiment[a=1,b=2]/name) is one item.
+  const auto next_comma = [&](std::size_t from) {
+    int depth = 0;
+    for (std::size_t k = from; k < text.size(); ++k) {
+      if (text[k] == '[') ++depth;
+      else if (text[k] == ']' && depth > 0) --depth;
+      else if (text[k] == ',' && depth == 0) return k;
+    }
+    return std::string_view::npos;
+  };
   for (;;) {
-    const std::size_t end = text.find(',', start);
+    const std::size_t end = next_comma(start);
     std::string_view item = text.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start);
     while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
     while (!item.empty() && item.back() == ' ') item.remove_suffix(1);

@@ -64,6 +64,7 @@ private:
   bool help_ = false;
 };
 
+// Comma-separated items, blanks trimmed; commas inside [...] (an observable's label) do not split.
 std::vector<std::string> split_list(std::string_view text);
 std::vector<double> parse_number_list(std::string_view option, std::string_view text);
 // "G=0.4,C=0.04" -> coded point for the model: listed factors converted from actual

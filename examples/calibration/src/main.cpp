@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,11 @@ int main(int argc, char** argv) {
   } catch (const tilth::calibration::cli::UsageError& e) {
     fmt::print(stderr, "tilth-calibrate {}\n(see tilth-calibrate {} --help)\n", e.what(), verb->name);
     return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A file or folder the program could not read, make or write: its path and the reason.
+    fmt::print(stderr, "tilth-calibrate {}: error: {}: {}\n", verb->name, e.path1().empty() ? "(an empty path)" : e.path1().string(),
+               e.code().message());
+    return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "tilth-calibrate {}: error: {}\n", verb->name, e.what());
     return 1;

@@ -72,6 +72,7 @@ SimulatorSession open_simulator(const std::string& kind, const std::optional<std
   SimulatorSession s;
   s.kind = kind;
   if (kind == "analytic") {
+    if (retry_failed) throw cli::UsageError("--retry-failed applies to --simulator dem (the stand-in keeps no run store)");
     s.simulator = std::make_unique<dx::StandInSimulator>(seed_noise);
     s.suite.runs_per_dimension = 10;
     s.suite.min_runs = 20;
@@ -151,10 +152,11 @@ std::vector<cli::OptionSpec> diagnosis_option_specs() {
   return spec;
 }
 
-// --seed-noise (default 1), refused below 0.
+// --seed-noise (default 1), refused outside [0, 1e6].
 double seed_noise_option(const cli::Arguments& args) {
   const double scale = args.number("seed-noise", 1.0);
-  if (!(scale >= 0.0)) throw cli::UsageError("--seed-noise must be >= 0");
+  // Far above the stand-in's own noise every effect drowns, and the squares overflow.
+  if (!(scale >= 0.0 && scale <= 1e6)) throw cli::UsageError(fmt::format("--seed-noise must be between 0 and 1e6, got {}", scale));
   return scale;
 }
 
@@ -366,7 +368,20 @@ struct TwinSetup {
   // Whether the cases' sd of n > 1 repeats is the repeats' own (from the eighteenth session on);
   // an older folder wrote the instrument's sd there.
   bool sd_of_repeats = true;
+  int cases = 0;  // case-001 ... case-NNN: the suite's cases (other case folders are not its)
 };
+
+// `read` of a JSON file's content, its errors ("missing member 'x'") prefixed with the file.
+template <class Read>
+auto reading_json(const fs::path& file, Read&& read) {
+  try {
+    return read();
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    if (what.starts_with(file.string())) throw;
+    throw InputError(fmt::format("{}: {}", file.string(), what));
+  }
+}
 
 json::Value read_json(const fs::path& file) { return json::parse(read_text_file(file), file.string()); }
 
@@ -443,11 +458,34 @@ TwinSetup read_setup(const fs::path& directory) {
   const auto file = directory / "twin.json";
   if (!fs::exists(file)) throw InputError(fmt::format("{}: not a twin folder (no twin.json; make one with twin generate)", directory.string()));
   const json::Value root = read_json(file);
-  std::string suite = root.find("suite") ? root.at("suite").as_string("suite") : "";
-  // A suite inside the twin folder is stored relative to it, so the folder can move (a clone).
-  if (!suite.empty() && fs::path(suite).is_relative()) suite = (directory / suite).string();
-  const double seed_noise = root.find("seed_noise") ? root.at("seed_noise").as_number("seed_noise") : 1.0;
-  return {root.at("simulator").as_string("simulator"), suite, seed_noise, holds_sd_of_repeats(root)};
+  return reading_json(file, [&] {
+    std::string suite = root.find("suite") ? root.at("suite").as_string("suite") : "";
+    // A suite inside the twin folder is stored relative to it, so the folder can move (a clone).
+    if (!suite.empty() && fs::path(suite).is_relative()) suite = (directory / suite).string();
+    const double seed_noise = root.find("seed_noise") ? root.at("seed_noise").as_number("seed_noise") : 1.0;
+    const double cases = root.at("cases").as_number("cases");
+    if (!(cases >= 1 && cases <= 100000 && cases == std::floor(cases)))
+      throw InputError(fmt::format("cases: expected a whole number of cases from 1 to 100000, got {}", cases));
+    return TwinSetup{root.at("simulator").as_string("simulator"), suite, seed_noise, holds_sd_of_repeats(root), static_cast<int>(cases)};
+  });
+}
+
+// The suite's case folders, case-001 to its last, each required; another case-* folder (left by
+// an earlier draw of more cases) is named and left alone.
+std::vector<fs::path> suite_case_folders(const fs::path& directory, const TwinSetup& setup, std::string_view verb) {
+  std::vector<fs::path> folders;
+  for (int k = 1; k <= setup.cases; ++k) {
+    const fs::path folder = directory / case_name(k);
+    if (!fs::is_directory(folder))
+      throw InputError(fmt::format("{}: missing: twin.json holds {} cases (draw them again with twin generate)", folder.string(), setup.cases));
+    folders.push_back(folder);
+  }
+  for (const auto& entry : fs::directory_iterator(directory)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_directory() && name.starts_with("case-") && std::find(folders.begin(), folders.end(), entry.path()) == folders.end())
+      fmt::print(stderr, "{}: warning: {} is not one of the suite's {} cases (twin.json): left out\n", verb, entry.path().string(), setup.cases);
+  }
+  return folders;
 }
 
 int twin_generate(std::span<const std::string> raw) {
@@ -524,7 +562,7 @@ int twin_generate(std::span<const std::string> raw) {
   const int jobs = args.integer("jobs", default_jobs(), 1, 4096);
   // Both simulators' catalog (StandInSimulator::effects, DemSimulator::effects).
   if (const auto list = args.value("candidates")) options.effects = effect_list(*list, dx::effect_catalog());
-  fs::create_directories(out);
+  make_output_folder(out);
   SimulatorSession session = open_simulator(simulator_kind, suite_file, out, jobs, args.flag("quiet"), seed_noise, args.flag("retry-failed"));
   // DEM truths go to a run store of their own under sealed/, beside the answers: the folder's
   // runs.sqlite, which twin diagnose opens, then holds design runs only.
@@ -631,17 +669,21 @@ int twin_diagnose(std::span<const std::string> raw) {
   const dx::DiagnosisOptions options = diagnosis_options(args, session);
   dx::EmulatorSet emulators(*session.simulator, options);
   const auto ids = session.simulator->observables();
-  std::vector<fs::path> folders;
-  for (const auto& entry : fs::directory_iterator(directory))
-    if (entry.is_directory() && entry.path().filename().string().starts_with("case-")) folders.push_back(entry.path());
-  std::sort(folders.begin(), folders.end());
+  const std::vector<fs::path> folders = suite_case_folders(directory, setup, "twin diagnose");
+  // Every case's measurements read before any is diagnosed: a bad file stops the suite at once,
+  // not after hours of the cases before it.
+  std::vector<std::vector<dx::Measurement>> case_measurements;
+  std::vector<std::vector<std::string>> case_notes(folders.size());
+  for (std::size_t k = 0; k < folders.size(); ++k)
+    case_measurements.push_back(read_measurements(folders[k] / "measurements.yaml", ids, {}, {}, case_notes[k], setup.sd_of_repeats));
   dx::DiagnosisOptions ablation = options;
   ablation.bootstrap = 0;
   // A report is written whole at its case's end, so a diagnosis.json newer than the case's
   // measurements is a finished diagnosis of them; one of another method revision or other
   // options (or none, or unreadable) is redone, so a suite's cases are all diagnosed alike.
   const json::Value settings = recorded_settings(options, !args.flag("no-confirm")), ablation_settings = recorded_settings(ablation, false);
-  for (const auto& folder : folders) {
+  for (std::size_t k = 0; k < folders.size(); ++k) {
+    const fs::path& folder = folders[k];
     // An ablation not current, not redone without --ablation, would be scored beside this
     // diagnosis.
     const std::string ablation_stale = stale_because(folder, "ablation", &ablation_settings);
@@ -653,8 +695,8 @@ int twin_diagnose(std::span<const std::string> raw) {
       fmt::print("{}: diagnosed before (kept)\n", folder.filename().string());
       continue;
     }
-    std::vector<std::string> notes;
-    const auto measurements = read_measurements(folder / "measurements.yaml", ids, {}, {}, notes, setup.sd_of_repeats);
+    std::vector<std::string>& notes = case_notes[k];
+    const auto& measurements = case_measurements[k];
     const auto t0 = std::chrono::steady_clock::now();
     const auto d = run_diagnosis(emulators, measurements, options, !args.flag("no-confirm"), folder / "diagnosis", options.seed, notes,
                                  folder / "measurements.yaml");
@@ -681,16 +723,28 @@ int twin_score(std::span<const std::string> raw) {
   }
   if (args.positional().size() != 1) throw cli::UsageError("twin score: give the twin folder");
   const fs::path directory = args.positional()[0];
-  read_setup(directory);  // "not a twin folder", as twin diagnose says, rather than a missing answers.json
+  const TwinSetup setup = read_setup(directory);  // "not a twin folder", as twin diagnose says, rather than a missing answers.json
   const fs::path out = args.value("out").value_or((directory / "score").string());
-  const json::Value answers = read_json(directory / "sealed" / "answers.json");
+  const fs::path answers_file = directory / "sealed" / "answers.json";
+  const json::Value answers_json = read_json(answers_file);
+  const std::vector<dx::TwinAnswer> answers = reading_json(answers_file, [&] {
+    std::vector<dx::TwinAnswer> all;
+    for (const auto& item : answers_json.items("answers")) all.push_back(answer_from_json(item));
+    return all;
+  });
+  // One answer for each of the suite's cases, in order: a figure over fewer would pass for the suite's.
+  (void)suite_case_folders(directory, setup, "twin score");
+  for (std::size_t k = 0; k < answers.size() || k < static_cast<std::size_t>(setup.cases); ++k)
+    if (k >= answers.size() || k >= static_cast<std::size_t>(setup.cases) || answers[k].index != static_cast<int>(k) + 1)
+      throw InputError(fmt::format("{}: holds {} answers for the suite's {} cases (twin.json), or not in case order: the answers are not this "
+                                   "suite's (draw it again with twin generate)",
+                                   answers_file.string(), answers.size(), setup.cases));
   std::vector<dx::TwinOutcome> outcomes;
   std::vector<std::vector<std::string>> rows;
   // Figures over cases diagnosed differently (another revision, other options, or before their
   // measurements were drawn again) would describe no one method: refused.
   std::optional<std::pair<std::string, json::Value>> first_settings;
-  for (const auto& item : answers.items("answers")) {
-    const dx::TwinAnswer answer = answer_from_json(item);
+  for (const dx::TwinAnswer& answer : answers) {
     const fs::path folder = directory / case_name(answer.index);
     const fs::path file = folder / "diagnosis" / "diagnosis.json";
     for (const char* report : {"diagnosis", "ablation"}) {
@@ -707,22 +761,28 @@ int twin_score(std::span<const std::string> raw) {
       throw InputError(fmt::format("{}: diagnosed with other options than {} (run twin diagnose {} --resume with one set of options)", file.string(),
                                    first_settings->first, directory.string()));
     // The scorer needs the verdict, the gap and the fitted parameters: rebuilt from the JSON.
-    dx::Diagnosis d;
-    d.verdict = dx::verdict_from_json(diagnosis_json);
-    const json::Value& gap = diagnosis_json.at("gap");
-    const auto number = [](const json::Value& v, const char* key) {
-      const json::Value* x = v.find(key);
-      return x && x->kind() == json::Value::Kind::number ? x->as_number(key) : dx::not_a_number;
-    };
-    d.gap.held_out_before = number(gap, "held_out_before");
-    d.gap.held_out_after = number(gap, "held_out_after");
-    d.gap.shrinkage = number(gap, "shrinkage");
-    for (const auto& [key, value] : diagnosis_json.at("baseline").at("parameters").members("baseline.parameters")) d.baseline.parameters.push_back(value.as_number(key));
-    for (const auto& [key, value] : diagnosis_json.at("chosen").at("parameters").members("chosen.parameters")) d.chosen.parameters.push_back(value.as_number(key));
+    const dx::Diagnosis d = reading_json(file, [&] {
+      dx::Diagnosis read;
+      read.verdict = dx::verdict_from_json(diagnosis_json);
+      const json::Value& gap = diagnosis_json.at("gap");
+      const auto number = [](const json::Value& v, const char* key) {
+        const json::Value* x = v.find(key);
+        return x && x->kind() == json::Value::Kind::number ? x->as_number(key) : dx::not_a_number;
+      };
+      read.gap.held_out_before = number(gap, "held_out_before");
+      read.gap.held_out_after = number(gap, "held_out_after");
+      read.gap.shrinkage = number(gap, "shrinkage");
+      for (const auto& [key, value] : diagnosis_json.at("baseline").at("parameters").members("baseline.parameters"))
+        read.baseline.parameters.push_back(value.as_number(key));
+      for (const auto& [key, value] : diagnosis_json.at("chosen").at("parameters").members("chosen.parameters"))
+        read.chosen.parameters.push_back(value.as_number(key));
+      return read;
+    });
     std::optional<dx::Diagnosis> ablation;
-    if (fs::exists(folder / "ablation" / "diagnosis.json")) {
+    if (const fs::path ablation_file = folder / "ablation" / "diagnosis.json"; fs::exists(ablation_file)) {
+      const json::Value ablation_json = read_json(ablation_file);
       ablation.emplace();
-      ablation->verdict = dx::verdict_from_json(read_json(folder / "ablation" / "diagnosis.json"));
+      ablation->verdict = reading_json(ablation_file, [&] { return dx::verdict_from_json(ablation_json); });
     }
     outcomes.push_back(dx::score_case(answer, d, ablation ? &*ablation : nullptr));
     const auto& o = outcomes.back();
@@ -735,7 +795,15 @@ int twin_score(std::span<const std::string> raw) {
                     o.ablation_verdict});
   }
   const dx::TwinSummary s = dx::summarise(outcomes);
-  fs::create_directories(out);
+  // The ablation's figure over the cases that have one, said when that is not all of them.
+  const std::string ablation_figure =
+      s.ablation_top1 < 0 ? std::string("not run")
+                          : fmt::format("{:.0f} %{}", 100 * s.ablation_top1,
+                                        s.ablation_cases < s.cases ? fmt::format(" (of the {} of {} cases with an ablation)", s.ablation_cases, s.cases) : "");
+  if (s.ablation_top1 >= 0 && s.ablation_cases < s.cases)
+    fmt::print(stderr, "twin score: warning: {} of {} cases have no ablation (run twin diagnose {} --ablation --resume); its figure is over the {}\n",
+               s.cases - s.ablation_cases, s.cases, directory.string(), s.ablation_cases);
+  make_output_folder(out);
   write_csv(out / "cases.csv", {"case", "truth", "magnitude", "verdict", "top1", "top2", "held_out_before", "held_out_after", "shrinkage",
                                  "truth_phi", "recovered_phi", "ablation_verdict"},
             rows);
@@ -745,14 +813,14 @@ int twin_score(std::span<const std::string> raw) {
                {{"cases", std::to_string(s.cases)},
                 {"top-1 accuracy", fmt::format("{:.0f} %", 100 * s.top1)},
                 {"top-2 accuracy", fmt::format("{:.0f} %", 100 * s.top2)},
-                {"false alarms on 'none'", fmt::format("{:.0f} % of {}", 100 * s.false_alarm, s.none_cases)},
+                {"false alarms on 'none'", fmt::format("{} of {}", percent_or_dash(s.false_alarm), s.none_cases)},
                 {"median held-out gap shrinkage (effect cases)", fmt::format("{} over {}", percent_or_dash(s.median_shrinkage), s.shrinkage_cases)},
                 {"effect cases with the gap at least halved", fmt::format("{:.0f} %", 100 * s.share_halved)},
                 {fmt::format("effect cases the experiments show (held-out G before >= {:g})", dx::visible_gap),
                  fmt::format("{} of {}", s.visible_cases, s.effect_cases)},
                 {"top-1 over those", s.visible_cases ? fmt::format("{:.0f} %", 100 * s.visible_top1) : "-"},
                 {"median held-out gap shrinkage over those", percent_or_dash(s.visible_median_shrinkage)},
-                {"top-1 with repose angle alone (ablation)", s.ablation_top1 < 0 ? "not run" : fmt::format("{:.0f} %", 100 * s.ablation_top1)}});
+                {"top-1 with repose angle alone (ablation)", ablation_figure}});
   report.heading(2, "Confusion matrix (rows: truth, columns: verdict)");
   std::vector<std::string> header{"truth \\ verdict"};
   header.insert(header.end(), s.verdict_labels.begin(), s.verdict_labels.end());
@@ -806,7 +874,7 @@ plot "confusion.dat" using 2:1:3 with image notitle, "" using 2:1:(stringcolumn(
   summary.set("cases", json::Value(s.cases));
   summary.set("top1", json::Value(s.top1));
   summary.set("top2", json::Value(s.top2));
-  summary.set("false_alarm", json::Value(s.false_alarm));
+  summary.set("false_alarm", finite_or_null(s.false_alarm));
   summary.set("none_cases", json::Value(s.none_cases));
   summary.set("effect_cases", json::Value(s.effect_cases));
   summary.set("median_shrinkage", finite_or_null(s.median_shrinkage));
@@ -816,10 +884,11 @@ plot "confusion.dat" using 2:1:3 with image notitle, "" using 2:1:(stringcolumn(
   summary.set("visible_top1", s.visible_cases ? json::Value(s.visible_top1) : json::Value());
   summary.set("visible_median_shrinkage", finite_or_null(s.visible_median_shrinkage));
   summary.set("ablation_top1", s.ablation_top1 < 0 ? json::Value() : json::Value(s.ablation_top1));
+  summary.set("ablation_cases", json::Value(s.ablation_cases));
   json::write_file(out / "summary.json", summary);
-  fmt::print("{} cases: top-1 {:.0f} %, top-2 {:.0f} %, false alarms {:.0f} % of {} none, median held-out shrinkage {}{}\nreport: {}\n", s.cases,
-             100 * s.top1, 100 * s.top2, 100 * s.false_alarm, s.none_cases, percent_or_dash(s.median_shrinkage),
-             s.ablation_top1 < 0 ? "" : fmt::format(", repose angle alone top-1 {:.0f} %", 100 * s.ablation_top1), (out / "report.md").string());
+  fmt::print("{} cases: top-1 {:.0f} %, top-2 {:.0f} %, false alarms {} of {} none, median held-out shrinkage {}{}\nreport: {}\n", s.cases,
+             100 * s.top1, 100 * s.top2, percent_or_dash(s.false_alarm), s.none_cases, percent_or_dash(s.median_shrinkage),
+             s.ablation_top1 < 0 ? "" : ", repose angle alone top-1 " + ablation_figure, (out / "report.md").string());
   return 0;
 }
 
@@ -832,12 +901,16 @@ int diagnose(Arguments raw) {
   for (std::size_t i = 0; i < raw.size(); ++i) {
     if (raw[i] == "--sd" && i + 1 < raw.size()) {
       const auto& kv = raw[++i];
-      const auto eq = kv.find('=');
+      // The last '=': a label holds its conditions' (repose-funnel[particles=1500]/repose_angle).
+      const auto eq = kv.rfind('=');
       if (eq == std::string::npos) throw cli::UsageError(fmt::format("diagnose: --sd '{}' is not OBSERVABLE=VALUE", kv));
-      const auto values = cli::parse_number_list("sd", kv.substr(eq + 1));
-      if (values.size() != 1 || !(values[0] > 0.0))
-        throw cli::UsageError(fmt::format("diagnose: --sd '{}': give one sd > 0 (in the observable's unit)", kv));
-      assumed_sd.emplace_back(kv.substr(0, eq), values[0]);
+      const auto value = parse_number(kv.substr(eq + 1));
+      if (!value || !(*value > 0.0) || !std::isfinite(*value))
+        throw cli::UsageError(fmt::format("diagnose: --sd '{}': give one finite sd > 0 (in the observable's unit)", kv));
+      const std::string name = kv.substr(0, eq);
+      if (std::any_of(assumed_sd.begin(), assumed_sd.end(), [&](const auto& given) { return given.first == name; }))
+        throw cli::UsageError(fmt::format("diagnose: --sd {} is given twice", name));
+      assumed_sd.emplace_back(name, *value);
     } else {
       rest.push_back(raw[i]);
     }
@@ -846,6 +919,8 @@ int diagnose(Arguments raw) {
   spec.push_back({"out", true, "output folder: report.md/html, diagnosis.json, figures, the run store (required)"});
   spec.push_back({"only", true, "comma-separated observables (names or labels) to use; default all measured"});
   spec.push_back({"no-confirm", false, "skip the confirmatory simulations at the optima"});
+  // Listed for --help and the list of valid options; taken out above, as it may repeat.
+  spec.push_back({"sd", true, "OBSERVABLE=VALUE: the sd to assume where the file gives none (name or label; repeatable)"});
   const cli::Arguments args("diagnose", rest, spec, {1, "one measurement file"});
   if (args.help_requested()) {
     fmt::print("usage: tilth-calibrate diagnose MEASUREMENTS.yaml --out DIR [--simulator dem|analytic] [--suite FILE] [--sd OBSERVABLE=VALUE]...\n{}",
@@ -854,18 +929,19 @@ int diagnose(Arguments raw) {
   }
   if (args.positional().size() != 1) throw cli::UsageError("diagnose: give one measurement file (observable-file format)");
   const fs::path out = args.required("out");
-  fs::create_directories(out);
+  make_output_folder(out);
   SimulatorSession session = open_simulator(args.value("simulator").value_or("dem"), args.value("suite"), out, args.integer("jobs", default_jobs(), 1, 4096),
-                                            args.flag("quiet"), seed_noise_option(args));
+                                            args.flag("quiet"), seed_noise_option(args), args.flag("retry-failed"));
   std::vector<std::string> notes;
   const auto only = args.value("only") ? cli::split_list(*args.value("only")) : std::vector<std::string>{};
   const auto measurements = read_measurements(args.positional()[0], session.simulator->observables(), assumed_sd, only, notes);
   for (const auto& n : notes) fmt::print(stderr, "diagnose: {}\n", n);
-  if (measurements.empty()) throw InputError(fmt::format("{}: no measurement matches the simulator's observables", args.positional()[0]));
+  // Before the file is blamed for matching nothing: an --only name that matches nothing.
   for (const auto& name : only)
     if (std::none_of(measurements.begin(), measurements.end(),
                      [&](const dx::Measurement& m) { return m.id.label() == name || m.id.observable == name; }))
       throw cli::UsageError(fmt::format("--only: '{}' is none of the measured observables (names or labels)", name));
+  if (measurements.empty()) throw InputError(fmt::format("{}: no measurement matches the simulator's observables", args.positional()[0]));
   const dx::DiagnosisOptions options = diagnosis_options(args, session);
   dx::EmulatorSet emulators(*session.simulator, options);
   const auto d = run_diagnosis(emulators, measurements, options, !args.flag("no-confirm"), out, options.seed, notes, args.positional()[0]);

@@ -66,7 +66,9 @@ int run_one(Arguments raw) {
                              {"seed", true, "random seed (default 1)"},
                              {"out", true, "observable file to write (required)"},
                              {"threads", true, "DEM threads (default 1; the observables do not depend on it)"},
-                             {"quiet", false, "no progress line"}});
+                             {"quiet", false, "no progress line"},
+                             // Listed for --help; taken out above, as it may repeat.
+                             {"set", true, "key=value: an experiment setting or parameter (repeatable)"}});
   if (args.help_requested()) {
     fmt::print("usage: tilth-calibrate run-one --experiment NAME --seed S [--set key=value]... --out FILE\n{}", args.option_help());
     return 0;
@@ -122,7 +124,7 @@ int run(Arguments raw) {
                                       store_file.string()));
   if (std::filesystem::exists(store_file) && !args.flag("resume"))
     fmt::print(stderr, "{} exists: its finished runs are reused (use --resume to say so and silence this)\n", store_file.string());
-  std::filesystem::create_directories(out);
+  make_output_folder(out);
   const std::filesystem::path file = args.positional().empty()
                                          ? campaign::write_embedded_campaign(out / "campaign", args.flag("full"))
                                          : std::filesystem::path(args.positional()[0]);

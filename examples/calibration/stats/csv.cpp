@@ -172,6 +172,22 @@ void require_writable_file(const std::filesystem::path& file) {
     throw InputError(fmt::format("{}: the folder {} does not exist", file.string(), parent.string()));
 }
 
+void make_output_folder(const std::filesystem::path& folder) {
+  if (folder.empty()) throw InputError("the output folder's name is empty");
+  std::error_code ec;
+  // The nearest part of the path that exists must be a folder: a file there cannot hold one.
+  for (std::filesystem::path part = folder; !part.empty(); part = part.parent_path()) {
+    if (std::filesystem::exists(part, ec)) {
+      if (!std::filesystem::is_directory(part, ec))
+        throw InputError(fmt::format("{}: cannot make this folder: {} is a file", folder.string(), part.string()));
+      break;
+    }
+    if (part == part.parent_path()) break;
+  }
+  std::filesystem::create_directories(folder, ec);
+  if (ec) throw InputError(fmt::format("{}: cannot make this folder ({})", folder.string(), ec.message()));
+}
+
 void write_text_file(const std::filesystem::path& file, std::string_view text) {
   // Through a temporary and a rename: a killed process leaves the old file or the new one,
   // never half of one (resumed commands trust what they find).

@@ -602,6 +602,12 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
     }
     if (!(m.sd > 0.0) || !std::isfinite(m.value))
       throw InputError(fmt::format("measurement {}: needs a finite value and an sd > 0 (got {} +- {})", m.id.label(), m.value, m.sd));
+    // Squares and sums of squares of larger numbers overflow to inf, and the fits to NaN: no
+    // SI measurement of a soil test comes near this.
+    constexpr double largest_measured = 1e100;
+    if (!(std::abs(m.value) < largest_measured && m.sd < largest_measured))
+      throw InputError(fmt::format("measurement {}: {} +- {} is out of range (|value| and sd must be below {:g} in its unit)", m.id.label(),
+                                   m.value, m.sd, largest_measured));
     d.measured_columns.push_back(static_cast<int>(at - d.observables.begin()));
   }
   const auto progress = [&](const std::string& line) {
@@ -629,6 +635,12 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
   const ModelEmulator& baseline = emulators.get(ModelSpec{});
   progress("calibrating the baseline");
   d.baseline = full_fit(baseline, problem, seed);
+  // A non-finite fit (simulated observables or their noise out of any sensible range) would
+  // give NaN scores and a verdict read from them: stop instead.
+  if (!std::isfinite(d.baseline.chi_square))
+    throw InputError(fmt::format("the calibrated baseline's chi^2 is not finite ({}): the simulator's observables or their seed noise are "
+                                 "out of range for these measurements",
+                                 d.baseline.chi_square));
   {
     SeededRandom random(seed + 5);
     const Target all = target_of(d.measurements, problem.columns, all_indices(measurements.size()));

@@ -179,12 +179,16 @@ json::Value to_json(const Diagnosis& d) {
   gap.set("confirmed_before", number_or_null(d.confirmed.gap_before));
   gap.set("confirmed_after", number_or_null(d.confirmed.gap_after));
   root.set("gap", gap);
-  json::Value confirmed = json::Value::object();
-  confirmed.set("baseline_values", numbers(d.confirmed.baseline_values));
-  confirmed.set("baseline_z", numbers(d.confirmed.baseline_z));
-  confirmed.set("chosen_values", numbers(d.confirmed.chosen_values));
-  confirmed.set("chosen_z", numbers(d.confirmed.chosen_z));
-  confirmed.set("agrees", json::Value(confirmation_agrees(d)));
+  // null when no confirming simulation ran (--no-confirm): not a confirmation that agreed.
+  json::Value confirmed;
+  if (!d.confirmed.baseline_values.empty()) {
+    confirmed = json::Value::object();
+    confirmed.set("baseline_values", numbers(d.confirmed.baseline_values));
+    confirmed.set("baseline_z", numbers(d.confirmed.baseline_z));
+    confirmed.set("chosen_values", numbers(d.confirmed.chosen_values));
+    confirmed.set("chosen_z", numbers(d.confirmed.chosen_z));
+    confirmed.set("agrees", json::Value(confirmation_agrees(d)));
+  }
   root.set("confirmation", confirmed);
   json::Value runs = json::Value::object();
   for (const auto& [model, n] : d.runs) runs.set(model, json::Value(n));
@@ -222,21 +226,26 @@ void write_report(const Diagnosis& d, const fs::path& directory, const std::stri
   const bool effect_chosen = !d.chosen.model.is_baseline();
   const auto& simulated = d.confirmed.baseline_values;
   const auto& simulated_z = d.confirmed.baseline_z;
+  const bool confirmed_by_simulation = simulated.size() == d.observables.size() && simulated_z.size() == d.observables.size();
   std::vector<std::vector<std::string>> rows;
   for (std::size_t i = 0; i < d.measurements.size(); ++i) {
     const auto& m = d.measurements[i];
     const auto c = static_cast<std::size_t>(d.measured_columns[i]);
     std::vector<std::string> row{m.id.label(), (m.lower_bound ? "> " : "") + num(m.value, 5) + " " + m.id.unit, num(m.sd, 3),
-                                 num(d.baseline.predicted[c], 5), num(d.baseline.z[c], 3), num(d.baseline.held_out_z[c], 3),
-                                 c < simulated.size() ? num(simulated[c], 5) : "", c < simulated_z.size() ? num(simulated_z[c], 3) : ""};
+                                 num(d.baseline.predicted[c], 5), num(d.baseline.z[c], 3), num(d.baseline.held_out_z[c], 3)};
+    if (confirmed_by_simulation) row.insert(row.end(), {num(simulated[c], 5), num(simulated_z[c], 3)});
     if (effect_chosen) row.insert(row.end(), {num(d.chosen.z[c], 3), num(d.chosen.held_out_z[c], 3)});
     rows.push_back(std::move(row));
   }
-  std::vector<std::string> header{"observable", "measured", "sd", "baseline (emulated)", "z", "z held out", "baseline simulated", "z simulated"};
+  std::vector<std::string> header{"observable", "measured", "sd", "baseline (emulated)", "z", "z held out"};
+  if (confirmed_by_simulation) header.insert(header.end(), {"baseline simulated", "z simulated"});
   if (effect_chosen) header.insert(header.end(), {"z " + d.chosen.model.name(), "z held out"});
   report.table(header, rows);
-  report.paragraph("Emulated: the emulators' prediction at the calibrated parameters; simulated: one real run there (its own seed "
-                   "noise, no emulator error). A simulated z far from the emulated one says the emulator is off at the optimum.");
+  report.paragraph(confirmed_by_simulation
+                       ? "Emulated: the emulators' prediction at the calibrated parameters; simulated: one real run there (its own seed "
+                         "noise, no emulator error). A simulated z far from the emulated one says the emulator is off at the optimum."
+                       : "Emulated: the emulators' prediction at the calibrated parameters. No confirming simulation was run "
+                         "(--no-confirm): these rest on the emulators alone.");
   if (std::any_of(d.measurements.begin(), d.measurements.end(), [](const Measurement& m) { return m.lower_bound; }))
     report.paragraph("\"> x\": a censored measurement (the experiment reached its limit first); its z is 0 wherever the prediction "
                      "exceeds the bound, and it enters the likelihood as the probability of exceeding it.");
@@ -335,12 +344,16 @@ void write_report(const Diagnosis& d, const fs::path& directory, const std::stri
   write_text_file(directory / "ranking.dat", ranking);
   // Without a bootstrap interval a bar has none: its value at both ends (gnuplot drops NaN rows).
   const auto or_value = [](double bound, double value) { return std::isfinite(bound) ? bound : value; };
-  write_text_file(directory / "gap.dat", fmt::format("label value low high\n\"baseline\" {:.6g} {:.6g} {:.6g}\n\"{}\" {:.6g} {:.6g} {:.6g}\n"
-                                                      "\"baseline held out\" {:.6g} {:.6g} {:.6g}\n\"{} held out\" {:.6g} {:.6g} {:.6g}\n",
-                                                      g.before, or_value(g.before_low, g.before), or_value(g.before_high, g.before),
-                                                      d.chosen.model.name(), g.after, or_value(g.after_low, g.after),
-                                                      or_value(g.after_high, g.after), g.held_out_before, g.held_out_before, g.held_out_before,
-                                                      d.chosen.model.name(), g.held_out_after, g.held_out_after, g.held_out_after));
+  // The chosen model's bars only when one was chosen (else they repeat the baseline's).
+  std::string gap_rows = "label value low high\n";
+  const auto bar = [&](const std::string& label, double value, double low, double high) {
+    gap_rows += fmt::format("\"{}\" {:.6g} {:.6g} {:.6g}\n", label, value, or_value(low, value), or_value(high, value));
+  };
+  bar("baseline", g.before, g.before_low, g.before_high);
+  if (effect_chosen) bar(d.chosen.model.name(), g.after, g.after_low, g.after_high);
+  bar("baseline held out", g.held_out_before, not_a_number, not_a_number);
+  if (effect_chosen) bar(d.chosen.model.name() + " held out", g.held_out_after, not_a_number, not_a_number);
+  write_text_file(directory / "gap.dat", gap_rows);
   const std::string script = fmt::format(R"gp(set terminal svg size 900,{} noenhanced font "sans,11"
 set style data histograms
 set style histogram clustered gap 1

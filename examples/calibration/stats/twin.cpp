@@ -249,7 +249,7 @@ TwinSummary summarise(const std::vector<TwinOutcome>& outcomes) {
   }
   s.top1 = static_cast<double>(top1) / s.cases;
   s.top2 = static_cast<double>(top2) / s.cases;
-  s.false_alarm = s.none_cases > 0 ? static_cast<double>(alarms) / s.none_cases : 0.0;
+  if (s.none_cases > 0) s.false_alarm = static_cast<double>(alarms) / s.none_cases;
   s.shrinkage_cases = static_cast<int>(shrink.size());
   if (!shrink.empty()) {
     s.median_shrinkage = median(shrink);
@@ -259,6 +259,7 @@ TwinSummary summarise(const std::vector<TwinOutcome>& outcomes) {
   if (s.visible_cases > 0) s.visible_top1 = static_cast<double>(visible_top1) / s.visible_cases;
   if (!visible_shrink.empty()) s.visible_median_shrinkage = median(visible_shrink);
   if (ablation_runs > 0) s.ablation_top1 = static_cast<double>(ablation) / ablation_runs;
+  s.ablation_cases = ablation_runs;
   s.confusion.assign(s.truth_labels.size(), std::vector<int>(s.verdict_labels.size(), 0));
   for (const auto& [key, n] : counts) s.confusion[key.first][key.second] = n;
   for (const auto& bin : {"0.15-0.4", "0.4-0.7", "0.7-1"})

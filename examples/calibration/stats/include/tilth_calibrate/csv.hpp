@@ -47,6 +47,9 @@ std::string read_text_file(const std::filesystem::path& file);
 // A name write_text_file can write: not a folder, in a folder that exists (it makes none).
 // Callers that compute for long check it first, so a bad name is refused before the work.
 void require_writable_file(const std::filesystem::path& file);
+// Makes an output folder and its parents, refused in the program's words (an empty name, a file
+// in the way, no permission) rather than the standard library's.
+void make_output_folder(const std::filesystem::path& folder);
 // Whole or not at all (a temporary FILE.part renamed over FILE).
 void write_text_file(const std::filesystem::path& file, std::string_view text);
 

@@ -90,12 +90,13 @@ struct TwinSummary {
   int cases = 0;
   double top1 = 0.0, top2 = 0.0;       // shares of all cases
   int none_cases = 0;
-  double false_alarm = 0.0;            // share of "none" truths given any other verdict
+  double false_alarm = not_a_number;   // share of "none" truths given any other verdict (NaN: no such truth)
   int effect_cases = 0;                // truths with an effect (one or two)
   double median_shrinkage = not_a_number;  // held-out gap shrinkage over those that have one (NaN: none)
   int shrinkage_cases = 0;                 // effect cases with a held-out shrinkage (two groups or more)
   double share_halved = 0.0;           // of those, the share with shrinkage >= 0.5
   double ablation_top1 = -1.0;         // -1: no ablation run
+  int ablation_cases = 0;              // the cases with an ablation (all of them, unless some are missing)
   std::vector<std::string> truth_labels, verdict_labels;
   std::vector<std::vector<int>> confusion;  // [truth][verdict]
   // Detection power: share of effect truths named at top 1, by magnitude bin.
