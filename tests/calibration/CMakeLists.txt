@@ -56,7 +56,9 @@ set_tests_properties(calibration.diagnosis PROPERTIES LABELS "calibration;diagno
 add_test(NAME calibration.twin_suite
   COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:tilth-calibrate> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/twin-suite
           -P ${CMAKE_CURRENT_SOURCE_DIR}/twin_suite.cmake)
-set_tests_properties(calibration.twin_suite PROPERTIES LABELS "calibration;diagnosis" TIMEOUT 900)
+# About 6 min alone; 900 s ran out beside a DEM campaign and builds on the 2 cores (a guard
+# against a hang, not a speed check).
+set_tests_properties(calibration.twin_suite PROPERTIES LABELS "calibration;diagnosis" TIMEOUT 1800)
 add_test(NAME calibration.diagnose_dem
   COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:tilth-calibrate> -DSUITE=${CMAKE_CURRENT_SOURCE_DIR}/data/diagnosis_dem_tiny.yaml
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/diagnose-dem -P ${CMAKE_CURRENT_SOURCE_DIR}/diagnose_dem.cmake)

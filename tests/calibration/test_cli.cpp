@@ -545,6 +545,10 @@ TEST_SUITE("cli") {
     r = run(dir, with({"diagnose", measurements("0.153"), "--out", (dir / "c").string(), "--retry-failed"}, quick));
     CHECK(r.status == 2);
     CHECK_MESSAGE(says(r, "--retry-failed applies to --simulator dem"), r.err);
+    // A malformed measurement file is refused before the output folder is made.
+    r = run(dir, with({"diagnose", measurements("0.153", "abc"), "--out", (dir / "never").string()}, quick));
+    CHECK(r.status == 1);
+    CHECK_FALSE(fs::exists(dir / "never"));
     // An output folder it cannot make, in the program's words.
     r = run(dir, with({"diagnose", measurements("0.153"), "--out", (dir / "m.yaml" / "sub").string()}, quick));
     CHECK(r.status == 1);

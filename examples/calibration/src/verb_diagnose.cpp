@@ -78,9 +78,11 @@ SimulatorSession open_simulator(const std::string& kind, const std::optional<std
     s.suite.min_runs = 20;
     return s;
   }
+  // A suite of the user's is checked before the store's folder is made: an error leaves none.
+  if (suite_file) s.suite = campaign::load_diagnosis_suite(*suite_file);
   fs::create_directories(store_directory);
   s.suite_file = suite_file ? fs::path(*suite_file) : campaign::write_embedded_suite(store_directory / "suite");
-  s.suite = campaign::load_diagnosis_suite(s.suite_file);
+  if (!suite_file) s.suite = campaign::load_diagnosis_suite(s.suite_file);
   s.store = std::make_unique<campaign::RunStore>(store_directory / "runs.sqlite", campaign::program_build());
   const int interrupted = s.store->requeue_interrupted();
   // A run stored as failed is otherwise final: its point counts as unmeasured in every later
@@ -906,7 +908,7 @@ int diagnose(Arguments raw) {
       if (eq == std::string::npos) throw cli::UsageError(fmt::format("diagnose: --sd '{}' is not OBSERVABLE=VALUE", kv));
       const auto value = parse_number(kv.substr(eq + 1));
       if (!value || !(*value > 0.0) || !std::isfinite(*value))
-        throw cli::UsageError(fmt::format("diagnose: --sd '{}': give one finite sd > 0 (in the observable's unit)", kv));
+        throw cli::UsageError(fmt::format("diagnose: --sd '{}': give one sd > 0 (a finite number, in the observable's unit)", kv));
       const std::string name = kv.substr(0, eq);
       if (std::any_of(assumed_sd.begin(), assumed_sd.end(), [&](const auto& given) { return given.first == name; }))
         throw cli::UsageError(fmt::format("diagnose: --sd {} is given twice", name));
@@ -929,6 +931,7 @@ int diagnose(Arguments raw) {
   }
   if (args.positional().size() != 1) throw cli::UsageError("diagnose: give one measurement file (observable-file format)");
   const fs::path out = args.required("out");
+  (void)ex::read_observable_file(args.positional()[0]);  // a malformed file is refused before --out is made
   make_output_folder(out);
   SimulatorSession session = open_simulator(args.value("simulator").value_or("dem"), args.value("suite"), out, args.integer("jobs", default_jobs(), 1, 4096),
                                             args.flag("quiet"), seed_noise_option(args), args.flag("retry-failed"));
