@@ -50,7 +50,7 @@ std::optional<Options> parse(int argc, char** argv) {
     const char* value = argv[++k];
     const double x = positive_number(name, value);
     if (name == "--particles") {
-      if (x != std::floor(x)) throw std::runtime_error("--particles needs a whole number, not '" + std::string(value) + "'");
+      if (x != std::floor(x) || x > 1e9) throw std::runtime_error("--particles needs a whole number up to 1e9, not '" + std::string(value) + "'");
       options.particles = static_cast<std::size_t>(x);
     } else if (name == "--settle") {
       options.settle_s = x;

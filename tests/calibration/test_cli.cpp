@@ -518,7 +518,12 @@ TEST_SUITE("cli") {
     };
     const std::vector<std::string> quick = {"--simulator", "analytic", "--jobs", "1", "--candidates", "psd", "--bootstrap", "0", "--no-confirm", "--quiet"};
     const std::string label = "repose-funnel[particles=1500]/repose_angle";
-    // A label holds '=' and ',': --sd splits at its last '=', --only at commas outside brackets.
+    // A label holds '=' (and ',' where a group has two conditions): --sd splits at its last '=',
+    // lists at commas outside brackets.
+    const std::string two_conditions = "repose-funnel[particles=1500,outlet_height=0.1]/repose_angle";
+    Run split = run(dir, with({"diagnose", measurements("0.153"), "--out", (dir / "s").string(), "--only", two_conditions + ",sliding_angle"}, quick));
+    CHECK(split.status == 2);
+    CHECK_MESSAGE(says(split, "--only: '" + two_conditions + "' is none of the measured observables"), split.err);
     Run r = run(dir, with({"diagnose", measurements("null"), "--out", (dir / "a").string(), "--sd", label + "=0.2"}, quick));
     CHECK_MESSAGE(r.status == 0, r.err);
     const json::Value a = json::parse(read_text_file(dir / "a" / "diagnosis.json"), "a");
@@ -532,6 +537,12 @@ TEST_SUITE("cli") {
     r = run(dir, with({"diagnose", measurements("null"), "--out", (dir / "c").string(), "--sd", "repose_angle=0.2", "--sd", "repose_angle=9"}, quick));
     CHECK(r.status == 2);
     CHECK_MESSAGE(says(r, "--sd repose_angle is given twice"), r.err);
+    r = run(dir, with({"diagnose", measurements("null"), "--out", (dir / "c").string(), "--sd", "repose_angle=0.2", "--sd", label + "=9"}, quick));
+    CHECK(r.status == 2);
+    CHECK_MESSAGE(says(r, "both give the sd of " + label), r.err);
+    // The joined form --sd=NAME=VALUE, which the option parser allows, is taken as --sd NAME=VALUE.
+    r = run(dir, with({"diagnose", measurements("null"), "--out", (dir / "d").string(), "--sd=" + label + "=0.2"}, quick));
+    CHECK_MESSAGE(r.status == 0, r.err);
     // Numbers whose squares overflow made NaN scores and a verdict from them.
     r = run(dir, with({"diagnose", measurements("1e300"), "--out", (dir / "c").string()}, quick));
     CHECK(r.status == 1);
@@ -542,9 +553,10 @@ TEST_SUITE("cli") {
     r = run(dir, with({"diagnose", measurements("0.153"), "--out", (dir / "c").string(), "--seed-noise", "1e200"}, quick));
     CHECK(r.status == 2);
     CHECK_MESSAGE(says(r, "--seed-noise must be between 0 and 1e6"), r.err);
-    r = run(dir, with({"diagnose", measurements("0.153"), "--out", (dir / "c").string(), "--retry-failed"}, quick));
+    r = run(dir, with({"diagnose", measurements("0.153"), "--out", (dir / "e").string(), "--retry-failed"}, quick));
     CHECK(r.status == 2);
-    CHECK_MESSAGE(says(r, "--retry-failed applies to --simulator dem"), r.err);
+    CHECK_MESSAGE(says(r, "--retry-failed applies to DEM simulations"), r.err);
+    CHECK_FALSE(fs::exists(dir / "e"));
     // A malformed measurement file is refused before the output folder is made.
     r = run(dir, with({"diagnose", measurements("0.153", "abc"), "--out", (dir / "never").string()}, quick));
     CHECK(r.status == 1);
@@ -552,7 +564,7 @@ TEST_SUITE("cli") {
     // An output folder it cannot make, in the program's words.
     r = run(dir, with({"diagnose", measurements("0.153"), "--out", (dir / "m.yaml" / "sub").string()}, quick));
     CHECK(r.status == 1);
-    CHECK_MESSAGE(says(r, "cannot make this folder: " + (dir / "m.yaml").string() + " is a file"), r.err);
+    CHECK_MESSAGE(says(r, "cannot make this folder: " + (dir / "m.yaml").string() + " is not a folder"), r.err);
     CHECK_MESSAGE(r.err.find("filesystem error") == std::string::npos, r.err);
     fs::remove_all(dir);
   }

@@ -88,11 +88,13 @@ run_step("embedding example --help" ${WORK_DIR}/embedding/soil_bin_draft --help)
 if(NOT step_output MATCHES "usage: soil_bin_draft")
   message(FATAL_ERROR "soil_bin_draft --help printed no usage:\n${step_output}")
 endif()
-foreach(bad "--bogus" "--settle")
-  execute_process(COMMAND ${CMAKE_COMMAND} -E env TILTH_PLUGIN_PATH= timeout 20 ${WORK_DIR}/embedding/soil_bin_draft --particles 150 ${bad}
+foreach(bad "--bogus;unknown option --bogus" "--settle;--settle needs a value")
+  list(GET bad 0 option)
+  list(GET bad 1 expected)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env TILTH_PLUGIN_PATH= timeout 20 ${WORK_DIR}/embedding/soil_bin_draft --particles 150 ${option}
                   RESULT_VARIABLE bad_status OUTPUT_VARIABLE bad_output ERROR_VARIABLE bad_output)
-  if(NOT bad_status EQUAL 1)
-    message(FATAL_ERROR "soil_bin_draft --particles 150 ${bad}: exit ${bad_status}, expected 1:\n${bad_output}")
+  if(NOT bad_status EQUAL 1 OR NOT bad_output MATCHES "${expected}")
+    message(FATAL_ERROR "soil_bin_draft --particles 150 ${option}: exit ${bad_status}, expected 1 and '${expected}':\n${bad_output}")
   endif()
 endforeach()
 

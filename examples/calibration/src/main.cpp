@@ -66,8 +66,12 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const std::filesystem::filesystem_error& e) {
     // A file or folder the program could not read, make or write: its path and the reason.
-    fmt::print(stderr, "tilth-calibrate {}: error: {}: {}\n", verb->name, e.path1().empty() ? "(an empty path)" : e.path1().string(),
-               e.code().message());
+    if (e.path1().empty()) {
+      fmt::print(stderr, "tilth-calibrate {}: error: {}\n", verb->name, e.what());
+    } else {
+      const std::string second = e.path2().empty() ? "" : " and " + e.path2().string();
+      fmt::print(stderr, "tilth-calibrate {}: error: {}{}: {}\n", verb->name, e.path1().string(), second, e.code().message());
+    }
     return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "tilth-calibrate {}: error: {}\n", verb->name, e.what());

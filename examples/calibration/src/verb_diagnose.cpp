@@ -66,21 +66,23 @@ void check_simulator_options(const std::string& kind, const std::optional<std::s
 }
 
 // `seed_noise`: the stand-in's seed-to-seed noise as a multiple of its own (analytic only).
+// Makes `store_directory` (the verb's output folder) once the options and a given suite are checked.
 SimulatorSession open_simulator(const std::string& kind, const std::optional<std::string>& suite_file, const fs::path& store_directory,
                                 int jobs, bool quiet, double seed_noise = 1.0, bool retry_failed = false) {
   check_simulator_options(kind, suite_file, seed_noise);
   SimulatorSession s;
   s.kind = kind;
   if (kind == "analytic") {
-    if (retry_failed) throw cli::UsageError("--retry-failed applies to --simulator dem (the stand-in keeps no run store)");
+    if (retry_failed) throw cli::UsageError("--retry-failed applies to DEM simulations (the analytic stand-in keeps no run store)");
+    make_output_folder(store_directory);
     s.simulator = std::make_unique<dx::StandInSimulator>(seed_noise);
     s.suite.runs_per_dimension = 10;
     s.suite.min_runs = 20;
     return s;
   }
-  // A suite of the user's is checked before the store's folder is made: an error leaves none.
+  // A suite of the user's is checked before the folder is made: an error leaves none.
   if (suite_file) s.suite = campaign::load_diagnosis_suite(*suite_file);
-  fs::create_directories(store_directory);
+  make_output_folder(store_directory);
   s.suite_file = suite_file ? fs::path(*suite_file) : campaign::write_embedded_suite(store_directory / "suite");
   if (!suite_file) s.suite = campaign::load_diagnosis_suite(s.suite_file);
   s.store = std::make_unique<campaign::RunStore>(store_directory / "runs.sqlite", campaign::program_build());
@@ -244,9 +246,13 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
                                      file.string(), record.experiment, o.name, o.unit, m.id.unit));
       m.id.unit = o.unit;
       const bool file_sd = m.sd > 0.0;
+      const std::string* assumed_by = nullptr;  // the --sd that set it: a second one for it is refused
       for (std::size_t a = 0; a < assumed_sd.size(); ++a) {
         const auto& [name, sd] = assumed_sd[a];
         if (!names_this(name)) continue;
+        if (assumed_by)
+          throw cli::UsageError(fmt::format("--sd {} and --sd {} both give the sd of {}: give one", *assumed_by, name, m.id.label()));
+        assumed_by = &name;
         if (file_sd) {
           notes.push_back(fmt::format("{}: the measurement file gives its sd ({} {}): --sd {}={} is not used", m.id.label(), m.sd, o.unit, name, sd));
           continue;
@@ -373,9 +379,9 @@ struct TwinSetup {
   int cases = 0;  // case-001 ... case-NNN: the suite's cases (other case folders are not its)
 };
 
-// `read` of a JSON file's content, its errors ("missing member 'x'") prefixed with the file.
+// `read` of a file's content, its InputErrors ("missing member 'x'") prefixed with the file.
 template <class Read>
-auto reading_json(const fs::path& file, Read&& read) {
+auto naming_file(const fs::path& file, Read&& read) {
   try {
     return read();
   } catch (const InputError& e) {
@@ -460,7 +466,7 @@ TwinSetup read_setup(const fs::path& directory) {
   const auto file = directory / "twin.json";
   if (!fs::exists(file)) throw InputError(fmt::format("{}: not a twin folder (no twin.json; make one with twin generate)", directory.string()));
   const json::Value root = read_json(file);
-  return reading_json(file, [&] {
+  return naming_file(file, [&] {
     std::string suite = root.find("suite") ? root.at("suite").as_string("suite") : "";
     // A suite inside the twin folder is stored relative to it, so the folder can move (a clone).
     if (!suite.empty() && fs::path(suite).is_relative()) suite = (directory / suite).string();
@@ -564,7 +570,6 @@ int twin_generate(std::span<const std::string> raw) {
   const int jobs = args.integer("jobs", default_jobs(), 1, 4096);
   // Both simulators' catalog (StandInSimulator::effects, DemSimulator::effects).
   if (const auto list = args.value("candidates")) options.effects = effect_list(*list, dx::effect_catalog());
-  make_output_folder(out);
   SimulatorSession session = open_simulator(simulator_kind, suite_file, out, jobs, args.flag("quiet"), seed_noise, args.flag("retry-failed"));
   // DEM truths go to a run store of their own under sealed/, beside the answers: the folder's
   // runs.sqlite, which twin diagnose opens, then holds design runs only.
@@ -676,8 +681,11 @@ int twin_diagnose(std::span<const std::string> raw) {
   // not after hours of the cases before it.
   std::vector<std::vector<dx::Measurement>> case_measurements;
   std::vector<std::vector<std::string>> case_notes(folders.size());
-  for (std::size_t k = 0; k < folders.size(); ++k)
-    case_measurements.push_back(read_measurements(folders[k] / "measurements.yaml", ids, {}, {}, case_notes[k], setup.sd_of_repeats));
+  for (std::size_t k = 0; k < folders.size(); ++k) {
+    const fs::path file = folders[k] / "measurements.yaml";
+    case_measurements.push_back(read_measurements(file, ids, {}, {}, case_notes[k], setup.sd_of_repeats));
+    for (const auto& m : case_measurements.back()) naming_file(file, [&] { dx::require_usable(m); });
+  }
   dx::DiagnosisOptions ablation = options;
   ablation.bootstrap = 0;
   // A report is written whole at its case's end, so a diagnosis.json newer than the case's
@@ -729,7 +737,7 @@ int twin_score(std::span<const std::string> raw) {
   const fs::path out = args.value("out").value_or((directory / "score").string());
   const fs::path answers_file = directory / "sealed" / "answers.json";
   const json::Value answers_json = read_json(answers_file);
-  const std::vector<dx::TwinAnswer> answers = reading_json(answers_file, [&] {
+  const std::vector<dx::TwinAnswer> answers = naming_file(answers_file, [&] {
     std::vector<dx::TwinAnswer> all;
     for (const auto& item : answers_json.items("answers")) all.push_back(answer_from_json(item));
     return all;
@@ -763,7 +771,7 @@ int twin_score(std::span<const std::string> raw) {
       throw InputError(fmt::format("{}: diagnosed with other options than {} (run twin diagnose {} --resume with one set of options)", file.string(),
                                    first_settings->first, directory.string()));
     // The scorer needs the verdict, the gap and the fitted parameters: rebuilt from the JSON.
-    const dx::Diagnosis d = reading_json(file, [&] {
+    const dx::Diagnosis d = naming_file(file, [&] {
       dx::Diagnosis read;
       read.verdict = dx::verdict_from_json(diagnosis_json);
       const json::Value& gap = diagnosis_json.at("gap");
@@ -784,7 +792,7 @@ int twin_score(std::span<const std::string> raw) {
     if (const fs::path ablation_file = folder / "ablation" / "diagnosis.json"; fs::exists(ablation_file)) {
       const json::Value ablation_json = read_json(ablation_file);
       ablation.emplace();
-      ablation->verdict = reading_json(ablation_file, [&] { return dx::verdict_from_json(ablation_json); });
+      ablation->verdict = naming_file(ablation_file, [&] { return dx::verdict_from_json(ablation_json); });
     }
     outcomes.push_back(dx::score_case(answer, d, ablation ? &*ablation : nullptr));
     const auto& o = outcomes.back();
@@ -901,8 +909,9 @@ int diagnose(Arguments raw) {
   std::vector<std::string> rest;
   std::vector<std::pair<std::string, double>> assumed_sd;
   for (std::size_t i = 0; i < raw.size(); ++i) {
-    if (raw[i] == "--sd" && i + 1 < raw.size()) {
-      const auto& kv = raw[++i];
+    const bool joined = raw[i].starts_with("--sd=");  // --sd=NAME=VALUE, the form cli::Arguments allows
+    if (joined || (raw[i] == "--sd" && i + 1 < raw.size())) {
+      const std::string kv = joined ? raw[i].substr(5) : raw[++i];
       // The last '=': a label holds its conditions' (repose-funnel[particles=1500]/repose_angle).
       const auto eq = kv.rfind('=');
       if (eq == std::string::npos) throw cli::UsageError(fmt::format("diagnose: --sd '{}' is not OBSERVABLE=VALUE", kv));
@@ -932,7 +941,6 @@ int diagnose(Arguments raw) {
   if (args.positional().size() != 1) throw cli::UsageError("diagnose: give one measurement file (observable-file format)");
   const fs::path out = args.required("out");
   (void)ex::read_observable_file(args.positional()[0]);  // a malformed file is refused before --out is made
-  make_output_folder(out);
   SimulatorSession session = open_simulator(args.value("simulator").value_or("dem"), args.value("suite"), out, args.integer("jobs", default_jobs(), 1, 4096),
                                             args.flag("quiet"), seed_noise_option(args), args.flag("retry-failed"));
   std::vector<std::string> notes;

@@ -52,8 +52,9 @@ int run_one(Arguments raw) {
   std::vector<std::string> rest;
   campaign::Settings settings;
   for (std::size_t i = 0; i < raw.size(); ++i) {
-    if (raw[i] == "--set" && i + 1 < raw.size()) {
-      const auto& kv = raw[++i];
+    const bool joined = raw[i].starts_with("--set=");  // --set=key=value, the form cli::Arguments allows
+    if (joined || (raw[i] == "--set" && i + 1 < raw.size())) {
+      const std::string kv = joined ? raw[i].substr(6) : raw[++i];
       const auto eq = kv.find('=');
       if (eq == std::string::npos) throw cli::UsageError(fmt::format("run-one: --set '{}' is not key=value", kv));
       settings.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));

@@ -168,8 +168,9 @@ void require_writable_file(const std::filesystem::path& file) {
   if (std::filesystem::is_directory(file, ec))
     throw InputError(fmt::format("{}: is a folder; give the name of a file to write", file.string()));
   const std::filesystem::path parent = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
-  if (!std::filesystem::is_directory(parent, ec))
+  if (!std::filesystem::exists(parent, ec))
     throw InputError(fmt::format("{}: the folder {} does not exist", file.string(), parent.string()));
+  if (!std::filesystem::is_directory(parent, ec)) throw InputError(fmt::format("{}: {} is not a folder", file.string(), parent.string()));
 }
 
 void make_output_folder(const std::filesystem::path& folder) {
@@ -179,7 +180,7 @@ void make_output_folder(const std::filesystem::path& folder) {
   for (std::filesystem::path part = folder; !part.empty(); part = part.parent_path()) {
     if (std::filesystem::exists(part, ec)) {
       if (!std::filesystem::is_directory(part, ec))
-        throw InputError(fmt::format("{}: cannot make this folder: {} is a file", folder.string(), part.string()));
+        throw InputError(fmt::format("{}: cannot make this folder: {} is not a folder", folder.string(), part.string()));
       break;
     }
     if (part == part.parent_path()) break;

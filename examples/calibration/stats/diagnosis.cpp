@@ -585,6 +585,17 @@ Eigen::VectorXd beyond_span(const Eigen::MatrixXd& basis, const Eigen::VectorXd&
 
 // --- the diagnosis --------------------------------------------------------------------------
 
+void require_usable(const Measurement& m) {
+  if (!(m.sd > 0.0) || !std::isfinite(m.value))
+    throw InputError(fmt::format("measurement {}: needs a finite value and an sd > 0 (got {} +- {})", m.id.label(), m.value, m.sd));
+  // Squares and sums of squares of larger numbers overflow to inf, and the fits to NaN: no SI
+  // measurement of a soil test comes near this.
+  constexpr double largest_measured = 1e100;
+  if (!(std::abs(m.value) < largest_measured && m.sd < largest_measured))
+    throw InputError(fmt::format("measurement {}: {} +- {} is out of range (|value| and sd must be below {:g} in its unit)", m.id.label(), m.value,
+                                 m.sd, largest_measured));
+}
+
 Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measurements, const DiagnosisOptions& options) {
   Simulator& simulator = emulators.simulator();
   Diagnosis d;
@@ -600,14 +611,7 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
       for (const auto& o : d.observables) known += "\n  " + o.label();
       throw InputError(fmt::format("measurement {} is not an observable of the simulator ({}); it gives:{}", m.id.label(), d.simulator, known));
     }
-    if (!(m.sd > 0.0) || !std::isfinite(m.value))
-      throw InputError(fmt::format("measurement {}: needs a finite value and an sd > 0 (got {} +- {})", m.id.label(), m.value, m.sd));
-    // Squares and sums of squares of larger numbers overflow to inf, and the fits to NaN: no
-    // SI measurement of a soil test comes near this.
-    constexpr double largest_measured = 1e100;
-    if (!(std::abs(m.value) < largest_measured && m.sd < largest_measured))
-      throw InputError(fmt::format("measurement {}: {} +- {} is out of range (|value| and sd must be below {:g} in its unit)", m.id.label(),
-                                   m.value, m.sd, largest_measured));
+    require_usable(m);
     d.measured_columns.push_back(static_cast<int>(at - d.observables.begin()));
   }
   const auto progress = [&](const std::string& line) {
@@ -638,8 +642,9 @@ Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measu
   // A non-finite fit (simulated observables or their noise out of any sensible range) would
   // give NaN scores and a verdict read from them: stop instead.
   if (!std::isfinite(d.baseline.chi_square))
-    throw InputError(fmt::format("the calibrated baseline's chi^2 is not finite ({}): the simulator's observables or their seed noise are "
-                                 "out of range for these measurements",
+    throw InputError(fmt::format("the calibrated baseline's chi^2 is not finite ({}): the emulators' predictions or variances are not "
+                                 "finite here (the simulator's observables or their seed noise out of range, or too few of its runs "
+                                 "measured them)",
                                  d.baseline.chi_square));
   {
     SeededRandom random(seed + 5);

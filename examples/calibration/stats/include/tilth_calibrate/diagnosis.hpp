@@ -368,6 +368,9 @@ class EmulatorSet {
 
 // Diagnoses the measurements. Throws InputError when a measurement is not among the
 // simulator's observables or has no positive sd.
+// A measurement diagnose() can use: a finite value and sd > 0, both below 1e100 (InputError
+// naming it otherwise); checked up front by callers that diagnose many.
+void require_usable(const Measurement& measurement);
 [[nodiscard]] Diagnosis diagnose(EmulatorSet& emulators, const std::vector<Measurement>& measurements, const DiagnosisOptions& options);
 
 // One real simulation of the baseline and of the chosen model at their optima: their
