@@ -402,6 +402,31 @@ TEST_SUITE("cli") {
     fs::remove_all(dir);
   }
 
+  TEST_CASE("repeatable options: listed in --help as such, each value taken, a missing value refused") {
+    const fs::path dir = calibration_test::scratch_directory("cli-repeatable");
+    const Run run_one_help = run(dir, {"run-one", "--help"});
+    CHECK(run_one_help.status == 0);
+    CHECK_MESSAGE(run_one_help.out.find("--set VALUE") != std::string::npos, run_one_help.out);
+    CHECK_MESSAGE(count_of(run_one_help.out, "(repeatable)") == 1, run_one_help.out);
+    const Run diagnose_help = run(dir, {"diagnose", "--help"});
+    CHECK(diagnose_help.status == 0);
+    CHECK_MESSAGE(diagnose_help.out.find("--sd VALUE") != std::string::npos, diagnose_help.out);
+    CHECK_MESSAGE(count_of(diagnose_help.out, "(repeatable)") == 1, diagnose_help.out);
+    // Every --set is read, in both forms: a key set by both is refused as given twice.
+    Run r = run(dir, {"run-one", "--experiment", "slope-friction", "--set", "soil_friction=0.5", "--set=soil_friction=0.6", "--out",
+                      (dir / "x.yaml").string(), "--quiet"}, "timeout 60");
+    CHECK(r.status == 1);
+    CHECK_MESSAGE(says(r, "soil_friction is given twice"), r.err);
+    r = run(dir, {"run-one", "--experiment", "slope-friction", "--out", (dir / "x.yaml").string(), "--set"});
+    CHECK(r.status == 2);
+    CHECK_MESSAGE(says(r, "run-one: option --set needs a value"), r.err);
+    r = run(dir, {"run-one", "--experiment", "slope-friction", "--out", (dir / "x.yaml").string(), "--set", "particles"});
+    CHECK(r.status == 2);
+    CHECK_MESSAGE(says(r, "run-one: --set 'particles' is not key=value"), r.err);
+    CHECK_FALSE(fs::exists(dir / "x.yaml"));
+    fs::remove_all(dir);
+  }
+
   TEST_CASE("run and run-one: more DEM threads at once than cores is warned about, once") {
     const fs::path dir = calibration_test::scratch_directory("cli-oversubscribed");
     // 4096 x 4096 threads exceed any machine's cores; the missing inputs then stop each command.
@@ -531,9 +556,20 @@ TEST_SUITE("cli") {
     r = run(dir, with({"diagnose", measurements("0.153"), "--out", (dir / "b").string(), "--only", label + ",sliding_angle"}, quick));
     CHECK_MESSAGE(r.status == 0, r.err);
     CHECK(json::parse(read_text_file(dir / "b" / "diagnosis.json"), "b").at("measurements").items("measurements").size() == 2);
+    // Diagnosing again into a folder: the same measurements quietly, others with a warning first.
+    r = run(dir, with({"diagnose", measurements("0.153"), "--out", (dir / "b").string(), "--only", label + ",sliding_angle"}, quick));
+    CHECK_MESSAGE(r.status == 0, r.err);
+    CHECK_MESSAGE(!says(r, "holds a diagnosis of other measurements"), r.err);
+    r = run(dir, with({"diagnose", measurements("0.153", "37.9"), "--out", (dir / "b").string()}, quick));
+    CHECK_MESSAGE(r.status == 0, r.err);
+    CHECK_MESSAGE(says(r, "diagnose: warning: " + (dir / "b").string() + " holds a diagnosis of other measurements than"), r.err);
     r = run(dir, with({"diagnose", measurements("0.153"), "--out", (dir / "c").string(), "--only", "bogus"}, quick));
     CHECK(r.status == 2);
     CHECK_MESSAGE(says(r, "--only: 'bogus' is none of the measured observables"), r.err);
+    // A measurement the diagnosis cannot use is named by its file and the line of its record.
+    r = run(dir, with({"diagnose", measurements("null"), "--out", (dir / "c").string()}, quick));
+    CHECK(r.status == 1);
+    CHECK_MESSAGE(says(r, (dir / "m.yaml").string() + ":3: repose-funnel/repose_angle: no sd"), r.err);
     r = run(dir, with({"diagnose", measurements("null"), "--out", (dir / "c").string(), "--sd", "repose_angle=0.2", "--sd", "repose_angle=9"}, quick));
     CHECK(r.status == 2);
     CHECK_MESSAGE(says(r, "--sd repose_angle is given twice"), r.err);

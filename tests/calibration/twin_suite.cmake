@@ -46,7 +46,7 @@ set(units_dir "${WORK_DIR}-units")
 file(REMOVE_RECURSE "${units_dir}")
 file(WRITE "${units_dir}/measured.yaml" "source: physical\nrecords:\n  - experiment: rod-drop\n    conditions: {drop_height: 0.2}\n"
                                         "    observables:\n      insertion_depth: {value: 22, sd: 1, n: 1, unit: mm}\n")
-expect_refused("a measurement in mm against a simulator in m" "the file gives it in 'mm', the simulator reports it in 'm'"
+expect_refused("a measurement in mm against a simulator in m" "measured.yaml:3: rod-drop/insertion_depth: the file gives it in 'mm', the simulator reports it in 'm'"
                ${PROGRAM} diagnose "${units_dir}/measured.yaml" --simulator analytic --out "${units_dir}/out" --quiet)
 # Two records of one simulated observable are refused (they would count it twice); an sd given
 # with --sd is said in the report and the JSON; a candidate listed twice and a twin without
@@ -55,7 +55,7 @@ file(WRITE "${units_dir}/twice.yaml" "source: physical\nrecords:\n  - experiment
                                      "    observables:\n      sliding_angle: {value: 22, sd: 1, n: 1, unit: deg}\n"
                                      "  - experiment: slope-friction\n    conditions: {tilt_rate: 5}\n"
                                      "    observables:\n      sliding_angle: {value: 25, sd: 1, n: 1, unit: deg}\n")
-expect_refused("two records of one observable" "slope-friction/sliding_angle is measured by two records"
+expect_refused("two records of one observable" "twice.yaml:6: slope-friction/sliding_angle is measured by two records"
                ${PROGRAM} diagnose "${units_dir}/twice.yaml" --simulator analytic --out "${units_dir}/twice" --quiet)
 file(READ "${WORK_DIR}/case-003/measurements.yaml" case_measured)
 string(REGEX REPLACE "(repose_angle: {value: [-0-9.e+]+, )sd: [-0-9.e+]+" "\\1sd: null" no_sd "${case_measured}")

@@ -85,6 +85,11 @@ TEST_SUITE("experiments") {
     CHECK(sliding->estimate.sd == 1.00);
     CHECK(sliding->estimate.n == 15);
     CHECK(std::get<double>(*file.records[2].condition("tilt_rate")) == 0.5);
+    // Each record knows its line, for messages about it that the reader cannot make (a
+    // measurement the diagnosis cannot use).
+    CHECK(funnel.line == 8);
+    CHECK(file.records[1].line == 12);
+    CHECK(file.records[2].line == 16);
   }
 
   TEST_CASE("written and read back, a file is the same, to the last bit") {

@@ -246,6 +246,7 @@ class Reader {
       const YAML::Node r = records[k];
       check_keys(r, key, {"experiment", "conditions", "observables", "model", "run"}, {"experiment", "observables"});
       ObservableRecord record;
+      record.line = r.Mark().line >= 0 ? r.Mark().line + 1 : 0;
       record.experiment = text(r["experiment"], key + ".experiment");
       if (record.experiment.empty()) fail(r["experiment"], key + ".experiment", "must not be empty");
       if (r["conditions"]) record.conditions = value_map(r["conditions"], key + ".conditions");

@@ -38,12 +38,12 @@ Arguments::Arguments(std::string_view verb, std::span<const std::string> args, s
     }
     if (values_.count(name)) throw UsageError(fmt::format("{}: option --{} is given twice", verb_, name));
     if (option->takes_value) {
-      if (inline_value) {
-        values_[name] = *inline_value;
-      } else {
-        if (i + 1 >= args.size()) throw UsageError(fmt::format("{}: option --{} needs a value", verb_, name));
-        values_[name] = args[++i];
-      }
+      if (!inline_value && i + 1 >= args.size()) throw UsageError(fmt::format("{}: option --{} needs a value", verb_, name));
+      std::string value = inline_value ? *inline_value : args[++i];
+      if (option->repeats)
+        repeated_values_[name].push_back(std::move(value));
+      else
+        values_[name] = std::move(value);
     } else {
       if (inline_value) throw UsageError(fmt::format("{}: option --{} takes no value", verb_, name));
       values_[name] = "";
@@ -58,7 +58,12 @@ Arguments::Arguments(std::string_view verb, std::span<const std::string> args, s
   }
 }
 
-bool Arguments::has(std::string_view name) const { return values_.find(name) != values_.end(); }
+bool Arguments::has(std::string_view name) const { return values_.find(name) != values_.end() || repeated_values_.find(name) != repeated_values_.end(); }
+
+std::vector<std::string> Arguments::all_values(std::string_view name) const {
+  const auto it = repeated_values_.find(name);
+  return it == repeated_values_.end() ? std::vector<std::string>{} : it->second;
+}
 
 std::optional<std::string> Arguments::value(std::string_view name) const {
   const auto it = values_.find(name);
@@ -75,7 +80,7 @@ std::string Arguments::option_help() const {
   std::string out = "options:\n";
   for (const auto& s : spec_) {
     const std::string head = "  --" + s.name + (s.takes_value ? " VALUE" : "");
-    out += fmt::format("{:<26} {}\n", head, s.help);
+    out += fmt::format("{:<26} {}{}\n", head, s.help, s.repeats ? " (repeatable)" : "");
   }
   return out;
 }

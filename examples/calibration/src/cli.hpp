@@ -27,6 +27,7 @@ struct OptionSpec {
   std::string name;  // without the leading "--"
   bool takes_value = true;
   std::string help;
+  bool repeats = false;  // may be given more than once (--set a=1 --set b=2); read with all_values
 };
 
 // The words a verb takes besides its options: at most `most`, which `what` describes for the
@@ -37,8 +38,8 @@ struct Positional {
   std::string what;
 };
 
-// "--name value", "--name=value" and "--flag"; every option at most once; positional words
-// up to `positional.most` (checked unless --help is asked for).
+// "--name value", "--name=value" and "--flag"; every option at most once unless its spec
+// repeats; positional words up to `positional.most` (checked unless --help is asked for).
 class Arguments {
 public:
   Arguments(std::string_view verb, std::span<const std::string> args, std::vector<OptionSpec> spec, Positional positional = {});
@@ -47,6 +48,8 @@ public:
   bool has(std::string_view name) const;
   std::optional<std::string> value(std::string_view name) const;
   std::string required(std::string_view name) const;
+  // Every value of a repeating option, in the order given; empty when it is not given.
+  std::vector<std::string> all_values(std::string_view name) const;
   bool flag(std::string_view name) const { return has(name); }
   const std::vector<std::string>& positional() const { return positional_; }
   std::string option_help() const;
@@ -60,6 +63,7 @@ private:
   std::string verb_;
   std::vector<OptionSpec> spec_;
   std::map<std::string, std::string, std::less<>> values_;
+  std::map<std::string, std::vector<std::string>, std::less<>> repeated_values_;
   std::vector<std::string> positional_;
   bool help_ = false;
 };

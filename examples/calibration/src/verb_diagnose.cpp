@@ -186,19 +186,21 @@ bool conditions_match(const ex::ObservableRecord& record, const std::string& con
   return true;
 }
 
-// Measurements from an observable file, matched to the simulator's observables: same
-// experiment and observable, and every condition of the simulator's group stated alike in the
-// record (conditions the group does not name are fixed by the suite's settings).
-std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::vector<dx::ObservableId>& ids,
-                                               const std::vector<std::pair<std::string, double>>& assumed_sd,
-                                               const std::vector<std::string>& only, std::vector<std::string>& notes,
-                                               bool sd_of_repeats = true) {
-  const ex::ObservableFile observed = ex::read_observable_file(file);
+// Measurements from an observable file (`observed`, read from `file`, which messages name),
+// matched to the simulator's observables: same experiment and observable, and every condition of
+// the simulator's group stated alike in the record (conditions the group does not name are fixed
+// by the suite's settings).
+std::vector<dx::Measurement> match_measurements(const ex::ObservableFile& observed, const fs::path& file,
+                                                const std::vector<dx::ObservableId>& ids,
+                                                const std::vector<std::pair<std::string, double>>& assumed_sd,
+                                                const std::vector<std::string>& only, std::vector<std::string>& notes,
+                                                bool sd_of_repeats = true) {
   std::vector<dx::Measurement> measurements;
   int from_repeats = 0;
   std::vector<bool> sd_used(assumed_sd.size(), false);  // an --sd that names no measurement is a typo
   for (const auto& record : observed.records)
     for (const auto& o : record.observables) {
+      const std::string at_record = record.line > 0 ? fmt::format("{}:{}", file.string(), record.line) : file.string();
       std::vector<const dx::ObservableId*> matches;
       for (const auto& id : ids)
         if (id.experiment == record.experiment && id.observable == o.name && conditions_match(record, id.condition)) matches.push_back(&id);
@@ -208,14 +210,14 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
         for (const auto& id : ids)
           if (id.experiment == record.experiment && id.observable == o.name) simulated += (simulated.empty() ? "" : ", ") + id.label();
         notes.push_back(simulated.empty()
-                            ? fmt::format("{}: {} of {} is not an observable of the simulator: not used", file.string(), o.name, record.experiment)
+                            ? fmt::format("{}: {} of {} is not an observable of the simulator: not used", at_record, o.name, record.experiment)
                             : fmt::format("{}: {} of {} measured at {} matches none of the simulator's conditions ({}): not used",
-                                          file.string(), o.name, record.experiment, measured_at.empty() ? "no stated conditions" : measured_at,
+                                          at_record, o.name, record.experiment, measured_at.empty() ? "no stated conditions" : measured_at,
                                           simulated));
         continue;
       }
       if (matches.size() > 1)
-        throw InputError(fmt::format("{}: {} of {} matches {} observables of the simulator ({}, {}, ...); state its conditions", file.string(),
+        throw InputError(fmt::format("{}: {} of {} matches {} observables of the simulator ({}, {}, ...); state its conditions", at_record,
                                      o.name, record.experiment, matches.size(), matches[0]->label(), matches[1]->label()));
       dx::Measurement m{*matches[0], o.estimate.value, o.estimate.sd, std::max(1, o.estimate.n), o.estimate.lower_bound};
       const auto names_this = [&](const std::string& name) { return name == m.id.observable || name == m.id.label(); };
@@ -229,7 +231,7 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
         if (earlier.id.label() == m.id.label())
           throw InputError(fmt::format("{}: {} is measured by two records (the second at {}); the simulator has one {}: keep one record, "
                                        "or use a suite whose groups tell their conditions apart",
-                                       file.string(), m.id.label(), measured_at.empty() ? "no stated conditions" : measured_at, m.id.label()));
+                                       at_record, m.id.label(), measured_at.empty() ? "no stated conditions" : measured_at, m.id.label()));
       // Conditions the simulated group does not set are fixed by the simulator's settings: said,
       // so that a measurement at another condition is not compared silently.
       for (const auto& [key, value] : record.conditions) {
@@ -243,7 +245,7 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
       }
       if (!m.id.unit.empty() && o.unit != m.id.unit)
         throw InputError(fmt::format("{}: {}/{}: the file gives it in '{}', the simulator reports it in '{}': convert the measurement",
-                                     file.string(), record.experiment, o.name, o.unit, m.id.unit));
+                                     at_record, record.experiment, o.name, o.unit, m.id.unit));
       m.id.unit = o.unit;
       const bool file_sd = m.sd > 0.0;
       const std::string* assumed_by = nullptr;  // the --sd that set it: a second one for it is refused
@@ -261,7 +263,7 @@ std::vector<dx::Measurement> read_measurements(const fs::path& file, const std::
         notes.push_back(fmt::format("{}: the measurement file gives no sd; sd {} {} is assumed (--sd), not measured", m.id.label(), sd, o.unit));
       }
       if (!(m.sd > 0.0))
-        throw InputError(fmt::format("{}: {}/{}: no sd; the diagnosis needs one: give it with --sd {}=VALUE", file.string(), record.experiment,
+        throw InputError(fmt::format("{}: {}/{}: no sd; the diagnosis needs one: give it with --sd {}=VALUE", at_record, record.experiment,
                                      o.name, o.name));
       if (m.repeats > 1 && std::isfinite(o.estimate.sd) && o.estimate.sd > 0.0) {
         // The file's sd is that of the repeats (experiments.md), the reported value their mean;
@@ -319,7 +321,7 @@ ex::ObservableFile measurement_file(const std::vector<dx::Measurement>& measurem
         record->conditions.emplace_back(item.substr(0, eq), ex::Value(value));
       }
     }
-    // The file states the sd of the repeats (read_measurements divides it by sqrt(n) again), so a
+    // The file states the sd of the repeats (match_measurements divides it by sqrt(n) again), so a
     // measurement of several repeats is written only with an sd that came from them.
     if (m.repeats > 1 && !m.sd_from_repeats)
       throw InputError(fmt::format("{}: the mean of {} repeats with an instrument's sd cannot be written as an observable file's sd of the repeats",
@@ -453,6 +455,24 @@ std::string stale_because(const fs::path& folder, const fs::path& report, const 
     return fmt::format("unreadable ({})", e.what());
   }
   return "";
+}
+
+// A diagnosis of other measurements in `out` is about to be replaced: said before the work, so
+// that it is not lost unawares (the run store beside it is kept and reused either way).
+void warn_if_replacing(const fs::path& out, const fs::path& measurements_file) {
+  const fs::path earlier = out / "diagnosis.json";
+  if (!fs::is_regular_file(earlier)) return;
+  std::string recorded;
+  try {
+    const json::Value root = read_json(earlier);
+    const json::Value* digest = root.find("measurements_digest");
+    if (digest && digest->kind() == json::Value::Kind::string) recorded = digest->as_string("measurements_digest");
+  } catch (const std::exception&) {
+    // unreadable: replaced like any other
+  }
+  if (recorded == measurements_digest(measurements_file)) return;  // the same measurements diagnosed again
+  fmt::print(stderr, "diagnose: warning: {} holds a diagnosis of other measurements than {}; its report is replaced (give another --out to keep it)\n",
+             out.string(), measurements_file.string());
 }
 
 // The settings a diagnosis.json records for these options (stale_because compares them).
@@ -683,7 +703,7 @@ int twin_diagnose(std::span<const std::string> raw) {
   std::vector<std::vector<std::string>> case_notes(folders.size());
   for (std::size_t k = 0; k < folders.size(); ++k) {
     const fs::path file = folders[k] / "measurements.yaml";
-    case_measurements.push_back(read_measurements(file, ids, {}, {}, case_notes[k], setup.sd_of_repeats));
+    case_measurements.push_back(match_measurements(ex::read_observable_file(file), file, ids, {}, {}, case_notes[k], setup.sd_of_repeats));
     for (const auto& m : case_measurements.back()) naming_file(file, [&] { dx::require_usable(m); });
   }
   dx::DiagnosisOptions ablation = options;
@@ -905,57 +925,50 @@ plot "confusion.dat" using 2:1:3 with image notitle, "" using 2:1:(stringcolumn(
 }  // namespace
 
 int diagnose(Arguments raw) {
-  // --sd repeats: taken out first, as cli::Arguments allows each option once.
-  std::vector<std::string> rest;
-  std::vector<std::pair<std::string, double>> assumed_sd;
-  for (std::size_t i = 0; i < raw.size(); ++i) {
-    const bool joined = raw[i].starts_with("--sd=");  // --sd=NAME=VALUE, the form cli::Arguments allows
-    if (joined || (raw[i] == "--sd" && i + 1 < raw.size())) {
-      const std::string kv = joined ? raw[i].substr(5) : raw[++i];
-      // The last '=': a label holds its conditions' (repose-funnel[particles=1500]/repose_angle).
-      const auto eq = kv.rfind('=');
-      if (eq == std::string::npos) throw cli::UsageError(fmt::format("diagnose: --sd '{}' is not OBSERVABLE=VALUE", kv));
-      const auto value = parse_number(kv.substr(eq + 1));
-      if (!value || !(*value > 0.0) || !std::isfinite(*value))
-        throw cli::UsageError(fmt::format("diagnose: --sd '{}': give one sd > 0 (a finite number, in the observable's unit)", kv));
-      const std::string name = kv.substr(0, eq);
-      if (std::any_of(assumed_sd.begin(), assumed_sd.end(), [&](const auto& given) { return given.first == name; }))
-        throw cli::UsageError(fmt::format("diagnose: --sd {} is given twice", name));
-      assumed_sd.emplace_back(name, *value);
-    } else {
-      rest.push_back(raw[i]);
-    }
-  }
   auto spec = diagnosis_option_specs();
   spec.push_back({"out", true, "output folder: report.md/html, diagnosis.json, figures, the run store (required)"});
   spec.push_back({"only", true, "comma-separated observables (names or labels) to use; default all measured"});
   spec.push_back({"no-confirm", false, "skip the confirmatory simulations at the optima"});
-  // Listed for --help and the list of valid options; taken out above, as it may repeat.
-  spec.push_back({"sd", true, "OBSERVABLE=VALUE: the sd to assume where the file gives none (name or label; repeatable)"});
-  const cli::Arguments args("diagnose", rest, spec, {1, "one measurement file"});
+  spec.push_back({"sd", true, "OBSERVABLE=VALUE: the sd to assume where the file gives none (name or label)", true});
+  const cli::Arguments args("diagnose", raw, spec, {1, "one measurement file"});
   if (args.help_requested()) {
     fmt::print("usage: tilth-calibrate diagnose MEASUREMENTS.yaml --out DIR [--simulator dem|analytic] [--suite FILE] [--sd OBSERVABLE=VALUE]...\n{}",
                args.option_help());
     return 0;
   }
   if (args.positional().size() != 1) throw cli::UsageError("diagnose: give one measurement file (observable-file format)");
+  std::vector<std::pair<std::string, double>> assumed_sd;
+  for (const auto& kv : args.all_values("sd")) {
+    // The last '=': a label holds its conditions' (repose-funnel[particles=1500]/repose_angle).
+    const auto eq = kv.rfind('=');
+    if (eq == std::string::npos) throw cli::UsageError(fmt::format("diagnose: --sd '{}' is not OBSERVABLE=VALUE", kv));
+    const auto value = parse_number(kv.substr(eq + 1));
+    if (!value || !(*value > 0.0) || !std::isfinite(*value))
+      throw cli::UsageError(fmt::format("diagnose: --sd '{}': give one sd > 0 (a finite number, in the observable's unit)", kv));
+    const std::string name = kv.substr(0, eq);
+    if (std::any_of(assumed_sd.begin(), assumed_sd.end(), [&](const auto& given) { return given.first == name; }))
+      throw cli::UsageError(fmt::format("diagnose: --sd {} is given twice", name));
+    assumed_sd.emplace_back(name, *value);
+  }
   const fs::path out = args.required("out");
-  (void)ex::read_observable_file(args.positional()[0]);  // a malformed file is refused before --out is made
+  const fs::path measurements_file = args.positional()[0];
+  const ex::ObservableFile observed = ex::read_observable_file(measurements_file);  // a malformed file is refused before --out is made
+  warn_if_replacing(out, measurements_file);
   SimulatorSession session = open_simulator(args.value("simulator").value_or("dem"), args.value("suite"), out, args.integer("jobs", default_jobs(), 1, 4096),
                                             args.flag("quiet"), seed_noise_option(args), args.flag("retry-failed"));
   std::vector<std::string> notes;
   const auto only = args.value("only") ? cli::split_list(*args.value("only")) : std::vector<std::string>{};
-  const auto measurements = read_measurements(args.positional()[0], session.simulator->observables(), assumed_sd, only, notes);
+  const auto measurements = match_measurements(observed, measurements_file, session.simulator->observables(), assumed_sd, only, notes);
   for (const auto& n : notes) fmt::print(stderr, "diagnose: {}\n", n);
   // Before the file is blamed for matching nothing: an --only name that matches nothing.
   for (const auto& name : only)
     if (std::none_of(measurements.begin(), measurements.end(),
                      [&](const dx::Measurement& m) { return m.id.label() == name || m.id.observable == name; }))
       throw cli::UsageError(fmt::format("--only: '{}' is none of the measured observables (names or labels)", name));
-  if (measurements.empty()) throw InputError(fmt::format("{}: no measurement matches the simulator's observables", args.positional()[0]));
+  if (measurements.empty()) throw InputError(fmt::format("{}: no measurement matches the simulator's observables", measurements_file.string()));
   const dx::DiagnosisOptions options = diagnosis_options(args, session);
   dx::EmulatorSet emulators(*session.simulator, options);
-  const auto d = run_diagnosis(emulators, measurements, options, !args.flag("no-confirm"), out, options.seed, notes, args.positional()[0]);
+  const auto d = run_diagnosis(emulators, measurements, options, !args.flag("no-confirm"), out, options.seed, notes, measurements_file);
   fmt::print("{}: {}\nreport: {}\n", dx::verdict_label(d.verdict), d.verdict.explanation, (out / "report.md").string());
   print_run_counts(session);
   return 0;

@@ -48,31 +48,22 @@ void warn_if_oversubscribed(std::string_view verb, std::string_view what, long l
 }  // namespace
 
 int run_one(Arguments raw) {
-  // --set repeats, which cli::Arguments does not allow: take the --set pairs out first.
-  std::vector<std::string> rest;
-  campaign::Settings settings;
-  for (std::size_t i = 0; i < raw.size(); ++i) {
-    const bool joined = raw[i].starts_with("--set=");  // --set=key=value, the form cli::Arguments allows
-    if (joined || (raw[i] == "--set" && i + 1 < raw.size())) {
-      const std::string kv = joined ? raw[i].substr(6) : raw[++i];
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos) throw cli::UsageError(fmt::format("run-one: --set '{}' is not key=value", kv));
-      settings.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-    } else {
-      rest.push_back(raw[i]);
-    }
-  }
-  const cli::Arguments args("run-one", rest,
+  const cli::Arguments args("run-one", raw,
                             {{"experiment", true, "repose-funnel, rod-drop or slope-friction (required)"},
                              {"seed", true, "random seed (default 1)"},
                              {"out", true, "observable file to write (required)"},
                              {"threads", true, "DEM threads (default 1; the observables do not depend on it)"},
                              {"quiet", false, "no progress line"},
-                             // Listed for --help; taken out above, as it may repeat.
-                             {"set", true, "key=value: an experiment setting or parameter (repeatable)"}});
+                             {"set", true, "key=value: an experiment setting or parameter", true}});
   if (args.help_requested()) {
     fmt::print("usage: tilth-calibrate run-one --experiment NAME --seed S [--set key=value]... --out FILE\n{}", args.option_help());
     return 0;
+  }
+  campaign::Settings settings;
+  for (const auto& kv : args.all_values("set")) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) throw cli::UsageError(fmt::format("run-one: --set '{}' is not key=value", kv));
+    settings.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
   }
   const std::filesystem::path out = args.required("out");
   const std::string experiment = args.required("experiment");

@@ -92,6 +92,7 @@ struct ObservableRecord {
   std::vector<Observable> observables;
   std::optional<ModelDescription> model;  // simulation records
   std::optional<RunDescription> run;      // simulation records, optional
+  int line = 0;  // 1-based line where the record starts in the file it was read from; 0: not read from one
 
   [[nodiscard]] const Observable* find(std::string_view name) const;
   // The condition's value, or nullptr.
