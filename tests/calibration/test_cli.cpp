@@ -134,6 +134,21 @@ TEST_SUITE("cli") {
                   "linear", "--levels", data("table4_factor_levels.csv"), "--hold", "A=0.5"});
     CHECK(r.status == 2);
     CHECK_MESSAGE(r.err.find("--hold applies to the figures") != std::string::npos, r.err);
+    // The figures' options are checked before the fit: no tables, no --json file.
+    const std::vector<std::string> pb = {"anova", "--data", data("table5_plackett_burman.csv"), "--factors", "A,B,C,D,E,F,G", "--response",
+                                         "Y_deg", "--levels", data("table4_factor_levels.csv"), "--json", (dir / "pb.json").string(),
+                                         "--plots", (dir / "figures").string()};
+    for (const auto& [extra, expected] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+             {{"--plot-format", "jpg"}, "--plot-format must be svg or png, not 'jpg'"},
+             {{"--hold", "Z=1"}, "--hold: unknown factor 'Z'"},
+             {{"--hold", "A=abc"}, "--hold: 'abc' is not a number"}}) {
+      r = run(dir, with(pb, extra));
+      CHECK(r.status == 2);
+      CHECK_MESSAGE(says(r, expected), r.err);
+      CHECK(r.out.empty());
+      CHECK_FALSE(fs::exists(dir / "pb.json"));
+      CHECK_FALSE(fs::exists(dir / "figures"));
+    }
     const fs::path twice = dir / "levels_twice.csv";
     write_text_file(twice, read_text_file(data("table4_factor_levels.csv")) + "A,again,-,0.1,0.9\n");
     r = run(dir, {"anova", "--data", data("table5_plackett_burman.csv"), "--factors", "A,B,C,D,E,F,G", "--response", "Y_deg", "--model",
@@ -352,6 +367,28 @@ TEST_SUITE("cli") {
       CHECK_MESSAGE(r.err.find("--measured " + std::string(measured)) != std::string::npos, r.err);
       CHECK_MESSAGE(r.err.find("finite") != std::string::npos, r.err);
     }
+    fs::remove_all(dir);
+  }
+
+  TEST_CASE("relative-error: which neighbouring runs bracket the measured value, or that none do; its input is not overwritten") {
+    const fs::path dir = calibration_test::scratch_directory("cli-relative-error-bracket");
+    const std::vector<std::string> table7 = {"relative-error", "--data", data("table7_steepest_ascent.csv"), "--response", "repose_angle_deg"};
+    Run r = run(dir, with(table7, {"--measured", "36.03"}));
+    CHECK(r.status == 0);
+    CHECK_MESSAGE(r.out.find("crosses the measured value between runs 1 and 2: they bracket it") != std::string::npos, r.out);
+    r = run(dir, with(table7, {"--measured", "100"}));
+    CHECK(r.status == 0);
+    CHECK_MESSAGE(r.out.find("every run is below the measured value: the runs do not bracket it") != std::string::npos, r.out);
+    CHECK(r.out.find("bracket it\n") == std::string::npos);
+    r = run(dir, with(table7, {"--measured", "-36"}));
+    CHECK_MESSAGE(r.out.find("every run is above the measured value") != std::string::npos, r.out);
+    const fs::path copy = dir / "t7.csv";
+    fs::copy_file(data("table7_steepest_ascent.csv"), copy);
+    const std::string before = read_text_file(copy);
+    r = run(dir, {"relative-error", "--data", copy.string(), "--response", "repose_angle_deg", "--measured", "36.03", "--csv", copy.string()});
+    CHECK(r.status == 2);
+    CHECK_MESSAGE(says(r, "is the --data file"), r.err);
+    CHECK(read_text_file(copy) == before);
     fs::remove_all(dir);
   }
 

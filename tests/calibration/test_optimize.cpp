@@ -169,6 +169,27 @@ TEST_SUITE("optimize") {
     CHECK(r.rule.find("outside") != std::string::npos);
   }
 
+  TEST_CASE("an unreachable target: factors the model leaves out stay at the reference, not where a search left them") {
+    // A reduced model that kept only C: A and B do not move the prediction.
+    const PolynomialModel m = model_of("terms:C,C2", {0.0, 1.0, 0.5}, 3);
+    OptimizeOptions o;
+    for (const double target : {100.0, -100.0}) {
+      o.target = target;
+      o.reference_coded = {};
+      OptimizeResult r = optimize_to_target(m, o);
+      CHECK_FALSE(r.attainable);
+      CHECK(r.choice.coded[0] == 0.0);
+      CHECK(r.choice.coded[1] == 0.0);
+      CHECK(r.choice.coded[2] == doctest::Approx(target > 0 ? 1.0 : -1.0));
+      o.reference_coded = {0.3, -0.4, 0.0};
+      r = optimize_to_target(m, o);
+      CHECK(r.choice.coded[0] == 0.3);
+      CHECK(r.choice.coded[1] == -0.4);
+      o.reference_coded = {2.0, -0.4, 0.0};  // outside the box: its nearest point in it
+      CHECK(optimize_to_target(m, o).choice.coded[0] == 1.0);
+    }
+  }
+
   TEST_CASE("Design-Expert's target desirability") {
     TargetDesirability d{36.0, 30.0, 40.0, 1.0, 1.0};
     CHECK(d(36.0) == 1.0);

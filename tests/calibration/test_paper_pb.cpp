@@ -208,4 +208,19 @@ TEST_SUITE("steepest") {
     o.step = -1;
     CHECK_THROWS(steepest_path(m, o));
   }
+
+  TEST_CASE("a step so large that the path overflows is refused, not written as empty cells") {
+    PolynomialModel m;
+    m.factors = {{"A", 0, 2}, {"B", 10, 20}};
+    m.terms = model_terms("linear", std::vector<std::string>{"A", "B"});
+    m.coef_coded = {5.0, 2.0, -1.0};  // the key factor's coefficient exceeds 1: step * g alone overflowed
+    SteepestOptions o;
+    o.runs = 2;
+    o.step = 1e308;  // the second run's B, 15 - 2.5e308, overflows
+    CHECK_THROWS_WITH_AS(steepest_path(m, o), doctest::Contains("run 2 of the path is not a finite point"), InputError);
+    o.step = 1e307;
+    const SteepestPath p = steepest_path(m, o);
+    CHECK(p.points[0].coded == std::vector<double>{0.0, 0.0});  // the start, whatever the step
+    CHECK(p.points[1].coded[0] == 1e307);
+  }
 }

@@ -87,6 +87,12 @@ int anova(Arguments raw) {
   if ((args.has("low") || args.has("high")) && args.has("levels"))
     throw UsageError("anova: give --low/--high or --levels, not both");
   if (args.has("low") != args.has("high")) throw UsageError("anova: --low and --high go together");
+  // The figures' options, checked before any fit or output rather than after the tables.
+  for (const char* option : {"hold", "plot-format"})
+    if (args.has(option) && !args.has("plots")) throw UsageError(fmt::format("anova: --{} applies to the figures: give --plots DIR", option));
+  const std::string plot_format = args.value("plot-format").value_or("svg");
+  if (plot_format != "svg" && plot_format != "png")
+    throw UsageError(fmt::format("anova: --plot-format must be svg or png, not '{}'", plot_format));
 
   {
     // Names first, so that a bad name is reported as such rather than as a missing column.
@@ -120,6 +126,12 @@ int anova(Arguments raw) {
   }
   validate_factors(ranges);
   const std::vector<Term> terms = model_terms(model_spec, names);
+  std::vector<double> hold_coded;
+  if (const auto hold = args.value("hold")) {
+    PolynomialModel factors_only;  // --hold needs the factors' ranges alone
+    factors_only.factors = ranges;
+    hold_coded = cli::parse_assignments_coded("hold", *hold, factors_only);
+  }
 
   ReducedFit reduced;
   if (args.flag("reduce")) {
@@ -143,14 +155,12 @@ int anova(Arguments raw) {
     json::write_file(*out, doc);
     if (!args.flag("quiet")) fmt::print("wrote {}\n", *out);
   }
-  for (const char* option : {"hold", "plot-format"})
-    if (args.has(option) && !args.has("plots")) throw UsageError(fmt::format("anova: --{} applies to the figures: give --plots DIR", option));
   if (const auto dir = args.value("plots")) {
     PlotOptions options;
     options.directory = *dir;
-    options.format = args.value("plot-format").value_or("svg");
+    options.format = plot_format;
     options.gnuplot = default_gnuplot();
-    if (const auto hold = args.value("hold")) options.hold_coded = cli::parse_assignments_coded("hold", *hold, fit.polynomial());
+    options.hold_coded = hold_coded;
     const PlotOutput plots = write_all_plots(fit, options);
     for (const auto& m : plots.messages) fmt::print(stderr, "tilth-calibrate anova: {}\n", m);
     if (!args.flag("quiet")) fmt::print("plots: {} images, {} files in {}\n", plots.images.size(), plots.files.size(), *dir);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "cli.hpp"
 #include "tilth_calibrate/anova.hpp"
@@ -56,10 +57,27 @@ int relative_error(Arguments raw) {
     fmt::print("{:>6}{:>{}}{:>22.2f}\n", run_col ? table.rows[r][*run_col] : std::to_string(r + 1),
                format_number(values[r]), width, errors[r]);
   }
-  if (!values.empty())
-    fmt::print("closest to the measured {}: run {} ({:+.2f} %); its neighbours on the path bracket the optimum\n", measured,
-               run_col ? table.rows[best][*run_col] : std::to_string(best + 1), errors[best]);
+  const auto run_name = [&](std::size_t r) { return run_col ? table.rows[r][*run_col] : std::to_string(r + 1); };
+  fmt::print("closest to the measured {}: run {} ({:+.2f} %)\n", measured, run_name(best), errors[best]);
+  // Where the response crosses the measured value between runs next to each other on the path:
+  // the interval the next design should hold. None: the path stays on one side of it.
+  std::vector<std::string> crossings;
+  for (std::size_t r = 0; r + 1 < errors.size(); ++r)
+    if ((errors[r] < 0.0 && errors[r + 1] > 0.0) || (errors[r] > 0.0 && errors[r + 1] < 0.0))
+      crossings.push_back(fmt::format("runs {} and {}", run_name(r), run_name(r + 1)));
+  const bool hit = std::any_of(errors.begin(), errors.end(), [](double e) { return e == 0.0; });
+  if (!crossings.empty()) {
+    std::string list;
+    for (const auto& c : crossings) list += (list.empty() ? "" : "; ") + c;
+    fmt::print("the response crosses the measured value between {}: they bracket it\n", list);
+  } else if (!hit) {
+    fmt::print("every run is {} the measured value: the runs do not bracket it (extend the path, or move the design's box)\n",
+               errors[best] > 0.0 ? "above" : "below");
+  }
   if (const auto out = args.value("csv")) {
+    std::error_code same_error;
+    if (std::filesystem::equivalent(*out, data, same_error))
+      throw UsageError(fmt::format("relative-error: --csv {} is the --data file: give another file, so that the runs are not overwritten", *out));
     std::vector<std::string> header = table.header;
     std::vector<std::vector<std::string>> rows = table.rows;
     const auto existing = table.find_column("relative_error_pct");  // rewrite it rather than add a twin

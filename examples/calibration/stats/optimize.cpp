@@ -153,6 +153,17 @@ OptimizeResult optimize_to_target(const PolynomialModel& model, const OptimizeOp
     }
   }
   for (auto& s : start_points(k, 16, options.seed ^ 0x5eedULL)) range_starts.push_back(std::move(s));
+  // Factors no term holds do not move the prediction: a search leaves them wherever its start
+  // was, so every point found is given the reference's values for them (in the box).
+  std::vector<bool> in_model(k, false);
+  for (const Term& t : model.terms)
+    for (std::size_t f = 0; f < k; ++f) in_model[f] = in_model[f] || t.powers[f] != 0;
+  const std::vector<double> reference_in_box = into_box(reference);
+  auto free_factors_at_reference = [&](std::vector<double> x) {
+    for (std::size_t f = 0; f < k; ++f)
+      if (!in_model[f]) x[f] = reference_in_box[f];
+    return x;
+  };
   for (double sense : {1.0, -1.0}) {
     SearchData data{&model, {}, 0.0, sense};
     double best = std::numeric_limits<double>::infinity();
@@ -165,7 +176,7 @@ OptimizeResult optimize_to_target(const PolynomialModel& model, const OptimizeOp
       const double v = sense * model.predict_coded(x);
       if (v < best) {
         best = v;
-        best_x = x;
+        best_x = free_factors_at_reference(x);
       }
     }
     if (sense > 0) {

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "tilth_calibrate/errors.hpp"
@@ -48,7 +49,7 @@ SteepestPath steepest_path(const PolynomialModel& model, const SteepestOptions& 
     if (!moves[f]) continue;
     const double g = path.gradient_coded[f];
     if (options.rule == StepRule::proportional)
-      path.step_coded[f] = sense * options.step * g / key_size;
+      path.step_coded[f] = sense * options.step * (g / key_size);  // |g / key_size| <= 1: no overflow before the division
     else
       path.step_coded[f] = g == 0.0 ? 0.0 : sense * options.step * (g > 0 ? 1.0 : -1.0);
   }
@@ -70,6 +71,11 @@ SteepestPath steepest_path(const PolynomialModel& model, const SteepestOptions& 
     }
     point.actual = model.to_actual(point.coded);
     point.predicted = model.predict_coded(point.coded);
+    const auto finite = [](const std::vector<double>& v) { return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); }); };
+    if (!finite(point.coded) || !finite(point.actual) || !std::isfinite(point.predicted))
+      throw InputError(fmt::format("the step {} is too large: run {} of the path is not a finite point (its factors or the model's "
+                                   "prediction overflow)",
+                                   options.step, point.run));
     path.points.push_back(std::move(point));
   }
   return path;
