@@ -35,7 +35,9 @@ constexpr const char* run_help = R"(usage: tilth run SCENE.yaml --out DIR [--set
 Runs a scene file (its format: README.md, "Scene format") and writes its outputs and summary.yaml to DIR.
 options:
   --out DIR             output folder (created; summary.yaml and frames are written whole, by rename;
-                        geometry_forces.csv is rewritten as the run goes)
+                        geometry_forces.csv is rewritten as the run goes; an earlier run's
+                        summary.yaml is removed at the start and written anew at the end, so a
+                        folder without one holds no finished run)
   --set key.path=value  override one scene value, e.g. --set materials.soil.density=2000 (repeatable)
   --threads N           threads of the step (1..1024; default 1)
   --seed S              seed of the scene's random insertion (replaces the scene's `seed`)
@@ -76,7 +78,6 @@ int run_command(const std::vector<std::string>& args) {
 
   tilth::Scene scene = tilth::load_scene(scene_file, options);
   auto& simulation = *scene.simulation;
-  tilth::attach_outputs(scene, out);
   simulation.initialise();
   std::vector<std::string> warnings;
   if (simulation.settings().time_step && simulation.time_step() > simulation.smallest_rayleigh_time())
@@ -95,18 +96,23 @@ int run_command(const std::vector<std::string>& args) {
     if (needed < 0.5)
       throw tilth::Error(fmt::format("{}: stop.end_time = {:.4g} s is shorter than the time step {:.4g} s: the run would take no step; "
                                      "check the materials' units (density in kg/m^3, shear modulus in Pa) and time_step",
-                                     scene_file, *end_time, simulation.time_step()));
+                                     scene.end_time_position, *end_time, simulation.time_step()));
     if (needed > refused_steps && !capped_at(refused_steps))
       throw tilth::Error(fmt::format("{}: stop.end_time would take about {:.3g} steps (end_time {:.4g} s / time step {:.4g} s), more "
                                      "than {:.0e}: check the materials' units (density in kg/m^3, shear modulus in Pa) and the "
                                      "smallest radius, or set stop.max_steps if the run is meant to be that long",
-                                     scene_file, needed, *end_time, simulation.time_step(), refused_steps));
+                                     scene.end_time_position, needed, *end_time, simulation.time_step(), refused_steps));
     if (needed > absurd_steps && !capped_at(absurd_steps))
       warnings.push_back(fmt::format("end_time would take about {:.3g} steps (end_time {:.4g} s / time step {:.4g} s), unless a rest "
                                      "criterion stops the run first: check the materials' units (density in kg/m^3, shear modulus in "
                                      "Pa) and the smallest radius",
                                      needed, *end_time, simulation.time_step()));
   }
+  // Outputs only once the scene is known to run: a refused scene leaves no folder or files. An
+  // earlier run's summary.yaml goes first, so that a run that fails leaves none claiming success.
+  std::error_code no_earlier_summary;
+  fs::remove(out / "summary.yaml", no_earlier_summary);
+  tilth::attach_outputs(scene, out);
   for (const auto& warning : warnings) fmt::print(stderr, "tilth: warning: {}\n", warning);
   const std::size_t before_run = warnings.size();
   const tilth::RunResult result = simulation.run(scene.stop);

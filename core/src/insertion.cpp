@@ -112,8 +112,11 @@ class Insertion final : public abi::ParticleSource {
   std::size_t emit(double time, abi::ParticleView existing, abi::NewParticle* out, std::size_t capacity) noexcept override {
     if (finished() || time < settings_.start_time) return 0;
     const double elapsed = time - settings_.start_time;
-    const std::size_t due = settings_.rate > 0.0
-                                ? std::min(settings_.count, static_cast<std::size_t>(std::floor(elapsed * settings_.rate)) + 1)
+    // Compared as doubles: a rate of 1e25 /s makes elapsed * rate exceed any integer type, and
+    // converting such a double to one is undefined (it gave a single particle).
+    const double due_by_rate = std::floor(elapsed * settings_.rate) + 1.0;
+    const std::size_t due = settings_.rate > 0.0 && due_by_rate < static_cast<double>(settings_.count)
+                                ? static_cast<std::size_t>(due_by_rate)
                                 : settings_.count;
     if (due <= created_) return 0;
     std::size_t wanted = std::min(due - created_, capacity);

@@ -426,7 +426,10 @@ Scene read_scene(YAML::Node root, const std::string& name, const fs::path& base,
 
   {
     Reader stop = top.child("stop");
-    if (auto value = stop.optional("end_time")) scene.stop.end_time = value->as_positive();
+    if (auto value = stop.optional("end_time")) {
+      scene.stop.end_time = value->as_positive();
+      scene.end_time_position = value->position();
+    }
     if (auto value = stop.optional("max_steps")) scene.stop.max_steps = value->as_count();
     if (auto value = stop.optional("kinetic_energy_per_particle")) scene.stop.kinetic_energy_per_particle = value->as_positive();
     if (auto value = stop.optional("max_speed")) scene.stop.max_speed = value->as_positive();

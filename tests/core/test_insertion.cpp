@@ -61,6 +61,23 @@ TEST_SUITE("insertion") {
     CHECK(source->finished());
   }
 
+  TEST_CASE("a rate beyond any integer still creates every particle due") {
+    tilth::InsertionSettings settings;
+    settings.region.lower = Vec3::Zero();
+    settings.region.upper = Vec3::Constant(0.1);
+    settings.sizes = tilth::SizeDistribution::fixed(1e-3);
+    settings.count = 200;
+    for (const double rate : {1e25, 1.7e308}) {
+      CAPTURE(rate);
+      settings.rate = rate;
+      auto source = tilth::make_insertion(settings, 1);
+      std::vector<tilth::abi::NewParticle> buffer(4096);
+      CHECK(source->emit(0.0, {0, nullptr, nullptr}, buffer.data(), buffer.size()) == 1);  // one at the start, as any rate
+      CHECK(source->emit(1e-5, {0, nullptr, nullptr}, buffer.data(), buffer.size()) == 199);  // 1e20 due: all the rest
+      CHECK(source->finished());
+    }
+  }
+
   TEST_CASE("a sieve table gives each class its share of the mass") {
     // The seed's Table 1 classes from 0.5 mm upwards (mass %), renormalised.
     const std::vector<tilth::SieveClass> table = {{0.5e-3, 1e-3, 18.81}, {1e-3, 2e-3, 20.62}, {2e-3, 5e-3, 20.34}};

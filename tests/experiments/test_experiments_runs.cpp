@@ -376,11 +376,21 @@ output: {progress: false, geometry_force_interval: 0.001}
       return std::system((tilth_cli.string() + " run " + scene.string() + " " + options + " > " + log + " 2>&1").c_str()) == 0;
     };
     CHECK_FALSE(runs("--set stop.end_time=1e9 --set stop.max_speed=1e6 --out " + (dir / "o6").string()));
-    CHECK(read_text(log).find("names.yaml: stop.end_time would take about 5.") != std::string::npos);
+    CHECK(read_text(log).find("--set 'stop.end_time=1e9': stop.end_time would take about 5.") != std::string::npos);
     CHECK(read_text(log).find("or set stop.max_steps") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir / "o6"));  // refused before its folder is made
     CHECK(runs("--set stop.end_time=1e9 --set stop.max_steps=100 --out " + (dir / "o6").string()));
     CHECK_FALSE(runs("--set stop.end_time=1e-9 --out " + (dir / "o7").string()));
     CHECK(read_text(log).find("stop.end_time = 1e-09 s is shorter than the time step") != std::string::npos);
+    // Where the scene file gives the end time, its line is named (a density of 1e-300 makes
+    // the step about 1e150 times shorter).
+    CHECK_FALSE(runs("--set materials.soil.density=1e-300 --out " + (dir / "o7").string()));
+    CHECK_MESSAGE(read_text(log).find("names.yaml:3:") != std::string::npos, read_text(log));
+    CHECK_FALSE(std::filesystem::exists(dir / "o7"));
+    // A run that fails leaves no summary.yaml, not the one an earlier run into the folder wrote.
+    REQUIRE(std::filesystem::exists(dir / "out" / "summary.yaml"));
+    CHECK_FALSE(runs("--set geometry.0.angular_velocity=[0,0,1e300] --out " + (dir / "out").string()));
+    CHECK_FALSE(std::filesystem::exists(dir / "out" / "summary.yaml"));
     // An output folder that cannot be made, and a folder given as the scene, are named plainly.
     CHECK_FALSE(runs("--out /proc/tilth-test-no-such-folder"));
     CHECK(read_text(log).find("tilth: error: cannot write '/proc/tilth-test-no-such-folder': ") != std::string::npos);

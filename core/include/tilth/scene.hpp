@@ -23,6 +23,9 @@ struct Scene {
   std::filesystem::path file;
   std::unique_ptr<Simulation> simulation;
   StopConditions stop;
+  // Where stop.end_time was given (`file:line:column`, or its `--set`), for checks made once the
+  // time step is known; empty without one.
+  std::string end_time_position;
   SceneOutput output;
   std::uint64_t seed = 1;
 };
