@@ -11,7 +11,14 @@
 
 namespace tilth::cli {
 
-// A whole number >= 0, all of `text`; throws tilth::Error naming `option` otherwise.
+// Wrong use of the command line (a missing or malformed option value): main prints it with a
+// pointer to the verb's --help and exits 2, as for an unknown option; other errors exit 1.
+class UsageError : public tilth::Error {
+ public:
+  using tilth::Error::Error;
+};
+
+// A whole number >= 0, all of `text`; throws UsageError naming `option` otherwise.
 inline std::uint64_t whole_number(const std::string& option, const std::string& text) {
   std::size_t used = 0;
   unsigned long long value = 0;
@@ -21,14 +28,14 @@ inline std::uint64_t whole_number(const std::string& option, const std::string& 
     used = 0;
   }
   if (text.empty() || text[0] == '-' || used != text.size())
-    throw tilth::Error(fmt::format("{} expects a whole number, got '{}'", option, text));
+    throw UsageError(fmt::format("{} expects a whole number, got '{}'", option, text));
   return value;
 }
 
 // A stepping-thread count, 1 to 1024 (more would be a typo: each thread spins at barriers).
 inline int thread_count(const std::string& option, const std::string& text) {
   const std::uint64_t n = whole_number(option, text);
-  if (n < 1 || n > 1024) throw tilth::Error(fmt::format("{} must be 1 .. 1024, got {}", option, text));
+  if (n < 1 || n > 1024) throw UsageError(fmt::format("{} must be 1 .. 1024, got {}", option, text));
   // More threads than cores share them, and every step waits at its barriers for the slowest:
   // slower, not faster (allowed, for a machine shared with other work, but said).
   if (const unsigned cores = std::thread::hardware_concurrency(); cores > 0 && n > cores)

@@ -52,7 +52,7 @@ double positive_number(const std::string& option, const std::string& text) {
     used = 0;
   }
   if (used != text.size() || !(value > 0.0) || !std::isfinite(value))
-    throw tilth::Error(fmt::format("{} expects a positive number of seconds, got '{}'", option, text));
+    throw tilth::cli::UsageError(fmt::format("{} expects a positive number of seconds, got '{}'", option, text));
   return value;
 }
 
@@ -88,7 +88,7 @@ int experiment_command(const std::vector<std::string>& args) {
   for (std::size_t k = 1; k < args.size(); ++k) {
     const std::string& arg = args[k];
     auto value = [&]() -> const std::string& {
-      if (k + 1 >= args.size()) throw tilth::Error(fmt::format("{} needs a value", arg));
+      if (k + 1 >= args.size()) throw tilth::cli::UsageError(fmt::format("{} needs a value", arg));
       return args[++k];
     };
     if (arg == "--help" || arg == "-h") {
@@ -102,19 +102,19 @@ int experiment_command(const std::vector<std::string>& args) {
     else if (arg == "--seed") seed = whole_number(arg, value());
     else if (arg == "--repeats") {
       const std::uint64_t n = whole_number(arg, value());
-      if (n < 1 || n > 10000) throw tilth::Error(fmt::format("--repeats must be 1 .. 10000, got {}", n));
+      if (n < 1 || n > 10000) throw tilth::cli::UsageError(fmt::format("--repeats must be 1 .. 10000, got {}", n));
       repeats = static_cast<int>(n);
     } else if (arg == "--series") {
       const std::string& text = value();
       const auto equals = text.find('=');
-      if (!series_key.empty()) throw tilth::Error("--series can be given once");
+      if (!series_key.empty()) throw tilth::cli::UsageError("--series can be given once");
       if (equals == std::string::npos || equals == 0 || equals + 1 == text.size())
-        throw tilth::Error(fmt::format("--series expects key=v1,v2,..., got '{}'", text));
+        throw tilth::cli::UsageError(fmt::format("--series expects key=v1,v2,..., got '{}'", text));
       series_key = text.substr(0, equals);
       std::size_t start = equals + 1;
       while (start <= text.size()) {
         const auto comma = std::min(text.find(',', start), text.size());
-        if (comma == start) throw tilth::Error(fmt::format("--series {}: an empty value", series_key));
+        if (comma == start) throw tilth::cli::UsageError(fmt::format("--series {}: an empty value", series_key));
         series_values.push_back(text.substr(start, comma - start));
         start = comma + 1;
       }
@@ -138,7 +138,7 @@ int experiment_command(const std::vector<std::string>& args) {
   for (const auto& v : series_values) {
     ex::ParameterSet point = parameters;
     if (!series_key.empty()) {
-      if (parameters.contains(series_key)) throw tilth::Error(fmt::format("{} is given both by --set and by --series", series_key));
+      if (parameters.contains(series_key)) throw tilth::cli::UsageError(fmt::format("{} is given both by --set and by --series", series_key));
       point.assign(series_key + "=" + v);
     }
     points.push_back(ex::resolve_parameters(definition.name, point));

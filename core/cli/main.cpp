@@ -58,7 +58,7 @@ int run_command(const std::vector<std::string>& args) {
   for (std::size_t k = 0; k < args.size(); ++k) {
     const std::string& arg = args[k];
     auto value = [&]() -> const std::string& {
-      if (k + 1 >= args.size()) throw tilth::Error(fmt::format("{} needs a value", arg));
+      if (k + 1 >= args.size()) throw tilth::cli::UsageError(fmt::format("{} needs a value", arg));
       return args[++k];
     };
     if (arg == "--help" || arg == "-h") {
@@ -159,8 +159,9 @@ int plugins_command(const std::vector<std::string>& args) {
                  "there (and in each FILE).\n");
       return 0;
     }
-    if (args[k] == "--load" && k + 1 < args.size()) host.load(args[++k]);
-    else return usage_error(fmt::format("unexpected argument '{}'", args[k]));
+    if (args[k] != "--load") return usage_error(fmt::format("unexpected argument '{}'", args[k]));
+    if (k + 1 >= args.size()) return usage_error("plugins: --load needs a plugin file");
+    host.load(args[++k]);
   }
   // Ask for a name nobody has, so every directory on the search path gets loaded.
   try {
@@ -199,6 +200,9 @@ int main(int argc, char** argv) {
     if (args[0] == "experiment") return experiment_command(rest);
 #endif
     return usage_error(fmt::format("unknown command '{}'", args[0]));
+  } catch (const tilth::cli::UsageError& error) {
+    fmt::print(stderr, "tilth: {}: {} (tilth {} --help lists the options)\n", args[0], error.what(), args[0]);
+    return 2;
   } catch (const std::filesystem::filesystem_error& error) {
     // An output folder that cannot be made or written: the path and the reason, not the library's text.
     fmt::print(stderr, "tilth: error: cannot write '{}': {}\n", error.path1().string(), error.code().message());

@@ -2,6 +2,8 @@
 // The three virtual experiments run end to end at small sizes and give physical observables;
 // the same seed gives the same observables; the command line writes the observable file.
 #include <doctest/doctest.h>
+
+#include <sys/wait.h>
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
@@ -325,6 +327,18 @@ TEST_SUITE("experiments") {
     CHECK(read_text(log).find("drop_height") != std::string::npos);
     CHECK(run("rod-drop --threads 4294967297 --out " + out.string()) != 0);  // not wrapped to 1
     CHECK(read_text(log).find("--threads must be 1 .. 1024") != std::string::npos);
+    // A bad option value is a usage error (exit 2), as an unknown option is; a bad scene or
+    // parameter value, read from the --set, is an input error (exit 1).
+    const auto exit_status = [](int raw) { return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1; };
+    CHECK(exit_status(run("rod-drop --threads 0 --out " + out.string())) == 2);
+    CHECK(read_text(log).find("tilth: experiment: --threads must be 1 .. 1024, got 0 (tilth experiment --help lists the options)") !=
+          std::string::npos);
+    CHECK(exit_status(run("rod-drop --out")) == 2);
+    CHECK(read_text(log).find("--out needs a value") != std::string::npos);
+    CHECK(exit_status(run("rod-drop --set container_diameter=0 --out " + out.string())) == 1);
+    CHECK(exit_status(std::system((tilth_cli.string() + " run scene.yaml --out > " + log + " 2>&1").c_str())) == 2);
+    CHECK(exit_status(std::system((tilth_cli.string() + " plugins --load > " + log + " 2>&1").c_str())) == 2);
+    CHECK(read_text(log).find("--load needs a plugin file") != std::string::npos);
   }
 
   TEST_CASE("tilth run: names quoted in summary.yaml and geometry_forces.csv, an unstable fixed step warned") {
