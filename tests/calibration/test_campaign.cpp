@@ -365,6 +365,8 @@ TEST_SUITE("campaign") {
     REQUIRE_MESSAGE(r.status == 0, r.err);
     const std::string md = read_text_file(out / "report.md");
     CHECK_MESSAGE(md.find("no residual degrees of freedom to test the effects") != std::string::npos, md);
+    // No centre run, so no pure error: not described as the scatter between seeds.
+    CHECK_MESSAGE(md.find("0 centre runs: too few to measure the scatter between seeds") != std::string::npos, md);
     // The effects from the design table: mean response at the high level minus at the low.
     const auto table = tilth::calibration::read_csv(out / "tables" / "screening.csv");
     const auto y = table.numeric_column("repose_angle (deg)");

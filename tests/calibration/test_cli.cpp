@@ -471,6 +471,7 @@ TEST_SUITE("cli") {
     CHECK(r.status == 1);
     CHECK_MESSAGE(says(r, "run: warning: --jobs 4096 x --threads 4096 = 16777216 DEM threads at once, more than this machine's"), r.err);
     CHECK(count_of(r.err, "warning") == 1);
+    CHECK_FALSE(fs::exists(dir / "out"));  // a campaign file it cannot read leaves no --out folder
     r = run(dir, {"run-one", "--experiment", "no-such-experiment", "--threads", "4096", "--out", (dir / "x.yaml").string()});
     CHECK(r.status == 1);
     CHECK_MESSAGE(says(r, "run-one: warning: --threads 4096 = 4096 DEM threads at once"), r.err);

@@ -188,8 +188,13 @@ fs::path run_campaign(const Campaign& c, Runner& runner, ProgressDisplay& displa
   const ModelFit pb_fit = fit_model(all_ranges, model_terms("linear", names), pb_actual, pb_y, target.observable);
 
   report.heading(2, "1. Plackett–Burman screening");
-  report.paragraph(fmt::format("{}; {} centre runs with seeds of their own, so pure error is the scatter between seeds.",
-                               pb.description, c.screening_centre));
+  // Pure error needs two or more replicated centre runs; one (or none) gives no scatter to measure.
+  report.paragraph(c.screening_centre >= 2
+                       ? fmt::format("{}; {} centre runs with seeds of their own, so pure error is the scatter between seeds.",
+                                     pb.description, c.screening_centre)
+                       : fmt::format("{}; {} centre run{}: too few to measure the scatter between seeds, so pure error and lack "
+                                     "of fit are not separated.",
+                                     pb.description, c.screening_centre, c.screening_centre == 1 ? "" : "s"));
   {
     std::vector<std::string> header = {"Run", "Seed"};
     for (const auto& n : names) header.push_back(n);

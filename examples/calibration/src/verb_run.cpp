@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "campaign.hpp"
@@ -116,11 +117,14 @@ int run(Arguments raw) {
                                       store_file.string()));
   if (std::filesystem::exists(store_file) && !args.flag("resume"))
     fmt::print(stderr, "{} exists: its finished runs are reused (use --resume to say so and silence this)\n", store_file.string());
+  // A campaign file is checked whole before --out is made (a bad one leaves no folder behind);
+  // the embedded campaign is written into it first.
+  std::optional<campaign::Campaign> given;
+  if (!args.positional().empty()) given = campaign::load_campaign(args.positional()[0]);
   make_output_folder(out);
-  const std::filesystem::path file = args.positional().empty()
-                                         ? campaign::write_embedded_campaign(out / "campaign", args.flag("full"))
-                                         : std::filesystem::path(args.positional()[0]);
-  const campaign::Campaign c = campaign::load_campaign(file);  // every check before any simulation
+  const std::filesystem::path file = given ? std::filesystem::path(args.positional()[0])
+                                           : campaign::write_embedded_campaign(out / "campaign", args.flag("full"));
+  const campaign::Campaign c = given ? std::move(*given) : campaign::load_campaign(file);  // every check before any simulation
   // Also with --quiet, which silences the progress only: a note is about the inputs.
   for (const auto& note : c.input_notes) fmt::print(stderr, "note: {}\n", note);
 
