@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <fmt/os.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -113,6 +114,14 @@ int run_command(const std::vector<std::string>& args) {
   std::error_code no_earlier_summary;
   fs::remove(out / "summary.yaml", no_earlier_summary);
   tilth::attach_outputs(scene, out);
+  // A frame interval shorter than the run's steps writes one file a step: most often a slip.
+  if (scene.output.frame_interval && scene.stop.end_time) {
+    const double frames = *scene.stop.end_time / std::max(*scene.output.frame_interval, simulation.time_step());
+    if (frames > 1e4)
+      warnings.push_back(fmt::format("output.frame_interval {:.4g} s writes about {:.3g} frames (one file each) over end_time {:.4g} s: "
+                                     "check its unit (seconds of simulated time)",
+                                     *scene.output.frame_interval, frames, *scene.stop.end_time));
+  }
   for (const auto& warning : warnings) fmt::print(stderr, "tilth: warning: {}\n", warning);
   const std::size_t before_run = warnings.size();
   const tilth::RunResult result = simulation.run(scene.stop);
@@ -137,6 +146,10 @@ int run_command(const std::vector<std::string>& args) {
       tilth::cli::yaml_quoted(fs::absolute(scene_file).string()), scene.seed, simulation.settings().threads, result.stop_reason, result.steps, simulation.time_step(), result.simulated_time,
       result.wall_seconds, result.particle_steps_per_second, particles.size(), simulation.contact_count(), simulation.mean_coordination(),
       particles.kinetic_energy(), particles.max_speed(), simulation.neighbour_rebuilds());
+  if (!options.set.empty()) {  // what the scene file alone does not say, so that the run can be repeated
+    summary += "set:\n";
+    for (const auto& assignment : options.set) summary += fmt::format("  - {}\n", tilth::cli::yaml_quoted(assignment));
+  }
   if (!warnings.empty()) {
     summary += "warnings:\n";
     for (const auto& warning : warnings) summary += fmt::format("  - {}\n", tilth::cli::yaml_quoted(warning));

@@ -375,6 +375,10 @@ output: {progress: false, geometry_force_interval: 0.001}
                             .c_str()) == 0);
     CHECK(read_text(log).find("tilth: warning: the fixed time_step 0.001 s is longer than the Rayleigh time") != std::string::npos);
     const YAML::Node unstable = YAML::LoadFile((dir / "o3" / "summary.yaml").string());
+    // The overrides are recorded, so that the run can be repeated from its summary.
+    REQUIRE(unstable["set"].IsSequence());
+    CHECK(unstable["set"][0].as<std::string>() == "simulation.time_step=1e-3");
+    CHECK_FALSE(summary["set"]);
     REQUIRE(unstable["warnings"].IsSequence());
     CHECK(unstable["warnings"][0].as<std::string>().find("unstable") != std::string::npos);
     // An end time no run reaches is said (here the speed criterion ends it at the first check):
@@ -384,6 +388,11 @@ output: {progress: false, geometry_force_interval: 0.001}
                             .c_str()) == 0);
     CHECK(read_text(log).find("tilth: warning: end_time would take about") != std::string::npos);
     CHECK(YAML::LoadFile((dir / "o4" / "summary.yaml").string())["warnings"].IsSequence());
+    // A frame interval far below the run's length writes a file a step: said.
+    REQUIRE(std::system((tilth_cli.string() + " run " + scene.string() + " --set output.frame_interval=1e-12 --set stop.end_time=0.02 --set "
+                         "stop.max_steps=2 --out " + (dir / "o9").string() + " > " + log + " 2>&1")
+                            .c_str()) == 0);
+    CHECK_MESSAGE(read_text(log).find("tilth: warning: output.frame_interval 1e-12 s writes about") != std::string::npos, read_text(log));
     // Beyond 1e12 steps (6e14 here) it is refused, unless max_steps caps the run; an end time
     // shorter than one step is refused too (the run would take none).
     auto runs = [&](const std::string& options) {
