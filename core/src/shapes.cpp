@@ -526,6 +526,9 @@ std::shared_ptr<abi::GeometryShape> make_cone(double bottom_radius, double top_r
 }
 
 std::vector<Triangle> read_stl(const std::filesystem::path& file, double scale) {
+  // A folder opens as a stream on Linux and fails on the first read, in the library's words.
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw Error(fmt::format("{}: is a folder, not an STL file", file.string()));
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Error(fmt::format("{}: cannot open STL file", file.string()));
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

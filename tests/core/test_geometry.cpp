@@ -237,5 +237,6 @@ TEST_SUITE("geometry") {
     std::ofstream(directory / "broken.stl") << "solid broken\n vertex 1 2\n";
     CHECK_THROWS_WITH_AS(tilth::read_stl(directory / "broken.stl"), doctest::Contains("broken.stl"), tilth::Error);
     CHECK_THROWS_WITH_AS(tilth::read_stl(directory / "missing.stl"), doctest::Contains("cannot open"), tilth::Error);
+    CHECK_THROWS_WITH_AS(tilth::read_stl(directory), doctest::Contains("is a folder, not an STL file"), tilth::Error);
   }
 }
