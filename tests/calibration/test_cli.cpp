@@ -285,6 +285,24 @@ TEST_SUITE("cli") {
     r = run(dir, {"anova", "--data", data("table5_plackett_burman.csv"), "--factors", "A,B", "--response", "Y_deg",
                   "--coding", "sideways"});
     CHECK(r.status == 2);
+    // An option value out of its range is a usage error like a malformed one, checked before any work.
+    for (const char* alpha : {"0", "-1", "nan"}) {
+      r = run(dir, {"design", "ccd", "--factors", "3", "--alpha", alpha});
+      CHECK(r.status == 2);
+      CHECK_MESSAGE(says(r, "is not rotatable, face, spherical or a positive number"), r.err);
+    }
+    const fs::path pb_model = dir / "pb_model.json";
+    REQUIRE(run(dir, {"anova", "--data", data("table5_plackett_burman.csv"), "--factors", "A,B,C,D,E,F,G", "--response", "Y_deg",
+                      "--levels", data("table4_factor_levels.csv"), "--json", pb_model.string(), "--quiet"}).status == 0);
+    for (const char* step : {"0", "-0.5"}) {
+      r = run(dir, {"steepest", "--model", pb_model.string(), "--step", step});
+      CHECK(r.status == 2);
+      CHECK_MESSAGE(says(r, "--step must be a positive number of coded units"), r.err);
+    }
+    r = run(dir, {"anova", "--data", data("table5_plackett_burman.csv"), "--factors", "A,B", "--response", "Y_deg", "--reduce", "--alpha-out", "2"});
+    CHECK(r.status == 2);
+    CHECK_MESSAGE(says(r, "--alpha-out must be in (0, 1), not 2"), r.err);
+    CHECK(r.out.empty());
     r = run(dir, {"design", "bbd", "--factors", "9"});
     CHECK(r.status == 1);  // valid syntax, impossible design
     for (const char* runs : {"8", "30"}) {  // each told the run counts there are (30 was "between 0 and 24")

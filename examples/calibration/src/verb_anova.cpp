@@ -84,6 +84,8 @@ int anova(Arguments raw) {
     throw UsageError(fmt::format("anova: --coding must be coded or actual, not '{}'", coding_text));
   const Coding coding = coding_text == "coded" ? Coding::coded : Coding::actual;
   if (args.has("alpha-out") && !args.flag("reduce")) throw UsageError("anova: --alpha-out needs --reduce");
+  const double alpha_out = args.number("alpha-out", 0.1);
+  if (!(alpha_out > 0.0 && alpha_out < 1.0)) throw UsageError(fmt::format("anova: --alpha-out must be in (0, 1), not {}", alpha_out));
   if ((args.has("low") || args.has("high")) && args.has("levels"))
     throw UsageError("anova: give --low/--high or --levels, not both");
   if (args.has("low") != args.has("high")) throw UsageError("anova: --low and --high go together");
@@ -135,7 +137,7 @@ int anova(Arguments raw) {
 
   ReducedFit reduced;
   if (args.flag("reduce")) {
-    reduced = reduce_backward(ranges, terms, actual, y, response, coding, args.number("alpha-out", 0.1));
+    reduced = reduce_backward(ranges, terms, actual, y, response, coding, alpha_out);
   } else {
     reduced.fit = fit_model(ranges, terms, actual, y, response, coding);
   }

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "cli.hpp"
@@ -71,8 +72,8 @@ int design(Arguments raw) {
     if (alpha == "rotatable") a = ccd_alpha(CcdAlpha::rotatable, factors);
     else if (alpha == "face" || alpha == "face-centred" || alpha == "face-centered") a = ccd_alpha(CcdAlpha::face_centred, factors);
     else if (alpha == "spherical") a = ccd_alpha(CcdAlpha::spherical, factors);
-    else if (auto v = parse_number(alpha)) a = *v;
-    else throw UsageError(fmt::format("design: --alpha '{}' is not rotatable, face, spherical or a number", alpha));
+    else if (auto v = parse_number(alpha); v && *v > 0.0 && std::isfinite(*v)) a = *v;
+    else throw UsageError(fmt::format("design: --alpha '{}' is not rotatable, face, spherical or a positive number", alpha));
     d = central_composite(factors, a, centre);
   } else if (kind == "lhs") {
     if (!args.has("runs")) throw UsageError("design: lhs needs --runs");

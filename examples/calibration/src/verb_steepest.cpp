@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "cli.hpp"
 #include "tilth_calibrate/csv.hpp"
@@ -40,6 +41,8 @@ int steepest(Arguments raw) {
   SteepestOptions options;
   if (!args.has("step")) throw UsageError("steepest: option --step is required");
   options.step = *args.optional_number("step");
+  if (!(options.step > 0.0) || !std::isfinite(options.step))
+    throw UsageError(fmt::format("steepest: --step must be a positive number of coded units, not {}", options.step));
   options.runs = args.integer("runs", 5, 2, 1000);
   options.ascent = !args.flag("descent");
   const std::string rule = args.value("rule").value_or("proportional");
