@@ -633,6 +633,22 @@ records:
                       std::string::npos,
                   r.err);
     CHECK_MESSAGE(r.err.find("rod-drop,") != std::string::npos, r.err);
+    // So is an observable its experiment does not report, even of an experiment the campaign
+    // does not use (it was matched to nothing, silently).
+    tilth::calibration::write_text_file(measurements, R"(source: physical
+records:
+  - experiment: repose-funnel
+    observables:
+      repose_angle: {value: 36.03, sd: null, n: 5, unit: deg}
+  - experiment: slope-friction
+    observables:
+      sliding_angl: {value: 22.3, sd: 1.0, n: 15, unit: deg}
+)");
+    const Result o = calibrate({"run", file.string(), "--out", blocked_output("misspelt_observable").string(), "--quiet"},
+                               work / "misspelt_observable.log");
+    CHECK(o.status == 1);
+    CHECK_MESSAGE(o.err.find(measurements.string() + ":8:21: records[1].observables.sliding_angl: ") != std::string::npos, o.err);
+    CHECK_MESSAGE(o.err.find("sliding_angle") != std::string::npos, o.err);
     // An empty measurement file is said to be empty, with no empty KEY part.
     tilth::calibration::write_text_file(measurements, "# nothing measured yet\n");
     const Result e = calibrate({"run", file.string(), "--out", blocked_output("empty_measurements").string(), "--quiet"},

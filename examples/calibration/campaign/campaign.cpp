@@ -64,15 +64,25 @@ Campaign load_campaign(const std::filesystem::path& path) {
   ex::ObservableFile physical;
   try {
     physical = ex::read_observable_file(c.measurements);
-    // A record of an experiment that does not exist (a misspelt name) would be matched to
-    // nothing, and the campaign would then say only that the measurement is missing.
+    // A record of an experiment that does not exist, or of an observable its experiment does not
+    // report (a misspelt name), would be matched to nothing: the campaign would then say only
+    // that the measurement is missing, or (for an experiment it does not use) nothing at all.
     const Reader measured(c.measurements);
     for (std::size_t k = 0; k < physical.records.size(); ++k) {
+      const auto& record = physical.records[k];
       try {
-        (void)ex::experiment_definition(physical.records[k].experiment);
+        (void)ex::experiment_definition(record.experiment);
       } catch (const std::exception& e) {
         const YAML::Node records = YAML::LoadFile(c.measurements.string())["records"];
         measured.fail(records[k]["experiment"], fmt::format("records[{}].experiment", k), e.what());
+      }
+      for (const auto& o : record.observables) {
+        try {
+          (void)ex::observable_spec(record.experiment, o.name);
+        } catch (const std::exception& e) {
+          const YAML::Node records = YAML::LoadFile(c.measurements.string())["records"];
+          measured.fail(records[k]["observables"][o.name], fmt::format("records[{}].observables.{}", k, o.name), e.what());
+        }
       }
     }
   } catch (const std::exception& e) {
