@@ -178,6 +178,15 @@ records:
       insertion_depth: {value: 0.02, sd: null, n: 0, unit: m}
 )");
     CHECK(e.key() == "records[0].observables.insertion_depth.n");
+    CHECK(std::string(e.what()).find("expected a whole number >= 1, got '0'") != std::string::npos);
+    // A negative count states the same bound (it said ">= 0" while 0 was refused too).
+    e = error_of(R"(source: physical
+records:
+  - experiment: rod-drop
+    observables:
+      insertion_depth: {value: 0.02, sd: null, n: -5, unit: m}
+)");
+    CHECK(std::string(e.what()).find("expected a whole number >= 1, got '-5'") != std::string::npos);
 
     e = error_of(R"(source: physical
 records:

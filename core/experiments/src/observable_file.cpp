@@ -134,15 +134,20 @@ class Reader {
     if (!parsed) fail(node, key, fmt::format("expected a number, got '{}'", node.Scalar()));
     return *parsed;
   }
-  std::uint64_t whole(const YAML::Node& node, const std::string& key) const {
+  // A whole number from `least`; below it (or not whole) the message states that bound.
+  std::uint64_t whole(const YAML::Node& node, const std::string& key, std::uint64_t least = 0) const {
     if (!node.IsScalar() || node.Tag() == "!") fail(node, key, "expected a whole number");
     // The digits themselves first: a seed above 2^53 does not survive a double.
     const std::string& s = node.Scalar();
     std::uint64_t value = 0;
     const auto [stop, error] = std::from_chars(s.data(), s.data() + s.size(), value);
-    if (!s.empty() && error == std::errc() && stop == s.data() + s.size()) return value;
+    const auto refused = [&] { fail(node, key, fmt::format("expected a whole number >= {}, got '{}'", least, s)); };
+    if (!s.empty() && error == std::errc() && stop == s.data() + s.size()) {
+      if (value < least) refused();
+      return value;
+    }
     const double x = number(node, key);  // "1e3" is a whole number too
-    if (!(x >= 0.0) || x != std::floor(x) || !(x < 1.8e19)) fail(node, key, fmt::format("expected a whole number >= 0, got '{}'", s));
+    if (!(x >= static_cast<double>(least)) || x != std::floor(x) || !(x < 1.8e19)) refused();
     return static_cast<std::uint64_t>(x);
   }
   // A plain scalar that reads as a number is a number; anything else (or quoted) a text.
@@ -184,8 +189,8 @@ class Reader {
     const auto sd = number_or_null(node["sd"], key + ".sd");
     if (sd && !(*sd >= 0.0 && std::isfinite(*sd))) fail(node["sd"], key + ".sd", "must be a finite number >= 0 or null");
     o.estimate.sd = sd ? *sd : not_measured;
-    const std::uint64_t n = whole(node["n"], key + ".n");
-    if (n < 1 || n > 1000000000) fail(node["n"], key + ".n", "must be a whole number >= 1");
+    const std::uint64_t n = whole(node["n"], key + ".n", 1);
+    if (n > 1000000000) fail(node["n"], key + ".n", "must be a whole number from 1 to 1000000000 (repeats of the test)");
     o.estimate.n = static_cast<int>(n);
     o.unit = text(node["unit"], key + ".unit");
     if (o.unit.empty()) fail(node["unit"], key + ".unit", "must not be empty (use 1 for dimensionless)");
@@ -213,8 +218,7 @@ class Reader {
     if (m.scene_hash.empty()) fail(node["scene_hash"], key + ".scene_hash", "must not be empty");
     m.seed = whole(node["seed"], key + ".seed");
     if (node["repeats"]) {
-      m.repeats = whole(node["repeats"], key + ".repeats");
-      if (m.repeats < 1) fail(node["repeats"], key + ".repeats", "must be a whole number >= 1");
+      m.repeats = whole(node["repeats"], key + ".repeats", 1);
     }
     return m;
   }
