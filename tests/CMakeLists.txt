@@ -34,6 +34,7 @@ if(TARGET tilth_experiments AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/experiments)
 endif()
 add_dependencies(tilth_tests_core tilth_test_plugins)
 target_compile_definitions(tilth_tests_core PRIVATE TILTH_TEST_BROKEN_PLUGIN_DIR="${TILTH_TEST_BROKEN_PLUGIN_DIR}")
+target_compile_definitions(tilth_tests_core PRIVATE TILTH_TEST_SHADOWED_PLUGIN_DIR="${TILTH_TEST_SHADOWED_PLUGIN_DIR}")
 target_link_libraries(tilth_tests_physics PRIVATE yaml-cpp)
 # Plugins are loaded at run time, so build them before the suites run.
 add_dependencies(tilth_test_support tilth_plugin_hertz_mindlin)

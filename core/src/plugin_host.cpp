@@ -29,11 +29,19 @@ struct LoadedPlugin {
   [[nodiscard]] std::string origin() const { return file.empty() ? std::string("built-in") : file.string(); }
 };
 
+// Setting a name again replaces its value (number or text): a list with a name twice is one a
+// plugin refuses, in words ("unknown parameter") that would not say why.
+void Parameters::forget(const std::string& name) {
+  std::erase_if(numbers_, [&](const auto& entry) { return entry.first == name; });
+  std::erase_if(texts_, [&](const auto& entry) { return entry.first == name; });
+}
 Parameters& Parameters::set(std::string name, double value) {
+  forget(name);
   numbers_.emplace_back(std::move(name), value);
   return *this;
 }
 Parameters& Parameters::set(std::string name, std::string value) {
+  forget(name);
   texts_.emplace_back(std::move(name), std::move(value));
   return *this;
 }
@@ -193,22 +201,40 @@ bool PluginHost::load_file(const fs::path& file, bool from_search, std::string* 
   plugin->version = descriptor->version != nullptr ? descriptor->version : "";
   for (const auto& loaded : plugins_) {
     if (loaded->name != plugin->name) continue;
-    // The same plugin found again later in the search order is shadowed by the first.
-    if (from_search) return true;
+    // A plugin of the same name found later in the search order is shadowed by the first: not
+    // loaded, and said among the search's failures (`tilth plugins` lists them), not dropped
+    // unseen (a copied example whose descriptor name was left unchanged).
+    if (from_search) {
+      search_failures_.push_back(fmt::format("plugin '{}': not loaded: its plugin name '{}' is that of {}, found first (give each "
+                                             "plugin a name of its own in TILTH_PLUGIN)",
+                                             file.string(), plugin->name, loaded->origin()));
+      return true;
+    }
     return fail(fmt::format("plugin '{}' is already loaded from {}", plugin->name, loaded->origin()));
   }
 
   plugin->library = std::move(library);
   Staging staging(*this, plugin);
   std::array<char, 1024> message{};
-  const abi::Status status = descriptor->register_plugin(staging, abi::MessageBuffer{message.data(), message.size()});
+  abi::Status status = abi::Status::ok;
+  // An exception out of the registration is a failed registration. Its text is copied here,
+  // while the plugin that defines its type is still loaded (reading it after the unload crashed).
+  std::string thrown;
+  try {
+    status = descriptor->register_plugin(staging, abi::MessageBuffer{message.data(), message.size()});
+  } catch (const std::exception& error) {
+    thrown = fmt::format("its registration threw: {}", error.what());
+  } catch (...) {
+    thrown = "its registration threw an exception that is no std::exception";
+  }
   // A clash fails the whole load even when the plugin ignored the refusal and returned ok:
   // committing the rest would give a half-registered plugin.
-  if (status != abi::Status::ok || !staging.conflict().empty()) {
+  if (!thrown.empty() || status != abi::Status::ok || !staging.conflict().empty()) {
     const std::string text = message_text(message);
-    const std::string reason = !staging.conflict().empty() ? staging.conflict()
-                               : !text.empty()             ? text
-                                                           : std::string("its registration failed");
+    const std::string reason = !thrown.empty()             ? thrown
+                               : !staging.conflict().empty() ? staging.conflict()
+                               : !text.empty()               ? text
+                                                             : std::string("its registration failed");
     return fail(reason);
   }
   staging.commit();

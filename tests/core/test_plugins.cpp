@@ -105,6 +105,46 @@ TEST_SUITE("plugins") {
     check_contains(message, "licence file missing");
   }
 
+  TEST_CASE("a registration that throws is a failed load naming the file, not a crash; a search goes on past it") {
+    tilth::PluginHost host;
+    // Its exception's type lives in the plugin: read after the plugin was unloaded, it crashed.
+    check_contains(load_error(host, broken / "throwing_registration.so"), "throwing_registration.so': its registration threw: licence server unreachable");
+    check_contains(load_error(host, broken / "throwing_registration_non_std.so"), "an exception that is no std::exception");
+    // In a search it is one of the files not loaded, and the search goes on.
+    tilth::PluginHost searching;
+    searching.add_search_directory(broken);
+    searching.add_search_directory(reference);
+    CHECK_THROWS_AS((void)searching.create_contact_model("no_such_model", soil_pair), tilth::PluginError);  // every file searched
+    const auto names = searching.contact_model_names();
+    CHECK(std::find(names.begin(), names.end(), "hertz_mindlin") != names.end());  // the folder after it was searched too
+    const auto& failures = searching.search_failures();
+    CHECK(std::any_of(failures.begin(), failures.end(), [](const std::string& f) { return f.find("its registration threw") != std::string::npos; }));
+  }
+
+  TEST_CASE("a plugin of a name found first in the search is not loaded, and that is said") {
+    tilth::PluginHost host;
+    host.add_search_directory(TILTH_TEST_SHADOWED_PLUGIN_DIR);
+    tilth::Parameters step;
+    step.set("critical_step", 1e-6);
+    tilth::abi::PairSetup setup = soil_pair;
+    setup.parameters = step.view();
+    CHECK(host.create_contact_model("fixed_critical_step", setup) != nullptr);
+    CHECK(host.origin_of_contact_model("fixed_critical_step").find("a_fixed_critical_step.so") != std::string::npos);
+    REQUIRE(host.search_failures().size() == 1);
+    check_contains(host.search_failures()[0], "b_fixed_critical_step.so': not loaded: its plugin name 'fixed-critical-step' is that of");
+  }
+
+  TEST_CASE("setting a parameter again replaces its value") {
+    tilth::Parameters parameters;
+    parameters.set("restitution", 0.5).set("friction", 0.3).set("friction", 0.7).set("model", std::string("a")).set("model", 2.0);
+    const auto list = parameters.view();
+    REQUIRE(list.number_count == 3);
+    CHECK(list.text_count == 0);
+    CHECK(std::string(list.numbers[1].name) == "friction");
+    CHECK(list.numbers[1].value == 0.7);
+    CHECK(std::string(list.numbers[2].name) == "model");
+  }
+
   TEST_CASE("a duplicate model name names both files and registers nothing") {
     tilth::PluginHost host;
     host.load(reference / "tilth_hertz_mindlin.so");

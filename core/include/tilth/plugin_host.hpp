@@ -18,13 +18,16 @@ struct LoadedPlugin;  // one shared object (or the core's built-ins)
 // Parameters in the form the ABI passes them, owning their strings.
 class Parameters {
  public:
+  // Sets `name`, replacing an earlier value of it (number or text).
   Parameters& set(std::string name, double value);
   Parameters& set(std::string name, std::string value);
   [[nodiscard]] bool empty() const { return numbers_.empty() && texts_.empty(); }
-  // A view valid while this object lives and is not modified.
+  // A view valid while this object lives and is not modified. It rebuilds the view's arrays,
+  // so one Parameters is not to be viewed from two threads at once.
   [[nodiscard]] abi::ParameterList view() const;
 
  private:
+  void forget(const std::string& name);
   std::vector<std::pair<std::string, double>> numbers_;
   std::vector<std::pair<std::string, std::string>> texts_;
   mutable std::vector<abi::NumberParameter> number_view_;

@@ -65,8 +65,10 @@ class ContactModel {
   [[nodiscard]] virtual std::size_t history_slots() const noexcept { return 0; }
 
   // Largest separation beyond touching (m, >= 0) at which the model still exerts a force, for a
-  // contact of effective radius R*. The core searches that far. Called at set-up and at every
-  // neighbour-list rebuild with the largest R* present. Default: 0 (touching only).
+  // contact of effective radius R* up to the one given. The core searches that far. Called at
+  // initialisation, and again at a neighbour-list rebuild that finds a sphere larger than any
+  // before, with the largest sphere radius (the largest R* any contact can have: a sphere
+  // against a wall has R* = R). Default: 0 (touching only).
   [[nodiscard]] virtual double interaction_range(double effective_radius) const noexcept {
     (void)effective_radius;
     return 0.0;
