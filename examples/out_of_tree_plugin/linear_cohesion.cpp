@@ -27,7 +27,9 @@ class LinearCohesion final : public tilth::plugin::PairwiseContactModel<LinearCo
   }
   [[nodiscard]] std::size_t history_slots() const noexcept override { return 3; }
   [[nodiscard]] double critical_time_step(double, double mass) const noexcept override {
-    return 0.2 * std::sqrt(mass / normal_stiffness_);  // a fifth of the contact's natural period/(2 pi)
+    // A fifth of the contact's natural period / (2 pi), sqrt(m* / k), for two equal spheres
+    // (m* = m / 2; against a wall m* = m, a longer step).
+    return 0.2 * std::sqrt(0.5 * mass / normal_stiffness_);
   }
 
   void contact(const tilth::plugin::ContactState& c, tilth::plugin::ContactResult out, double* history) const noexcept {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Hertz–Mindlin (no slip) with constant directional rolling torque (EDEM "type A"), as in
-// the project's physics reference (design/physics.md):
+// the project's physics reference (plugins/physics.md):
 //   F_n = 4/3 E* sqrt(R*) delta^(3/2),  F_n^d = -2 sqrt(5/6) beta sqrt(S_n m*) v_n,  S_n = 2 E* sqrt(R* delta)
 //   F_t = -S_t delta_t,  F_t^d = -2 sqrt(5/6) beta sqrt(S_t m*) v_t,  S_t = 8 G* sqrt(R* delta)
 //   |F_t + F_t^d| <= mu_s |F_n|; on sliding the spring delta_t is truncated so that the

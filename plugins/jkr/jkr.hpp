@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Hertz–Mindlin with JKR cohesion (EDEM's "Hertz-Mindlin with JKR Cohesion"), the soil–soil
-// reference model, exactly as in the project's physics reference (design/physics.md), which
+// reference model, exactly as in the project's physics reference (plugins/physics.md), which
 // corrects the typos of the seed paper's printed equations (4), (5) and (10).
 //
 // Normal law. gamma: surface energy, a: contact radius; the elastic normal force and the
@@ -122,7 +122,7 @@
 // rolling_model, rolling_stiffness_factor, rolling_damping_ratio, liquid_bridge_volume_ratio,
 // surface_tension, liquid_contact_angle (hertzian.hpp gives their ranges and defaults).
 //
-// Sources: design/physics.md (the equations and worked numbers); K. L. Johnson, K. Kendall,
+// Sources: plugins/physics.md (the equations and worked numbers); K. L. Johnson, K. Kendall,
 // A. D. Roberts, Proc. R. Soc. Lond. A 324 (1971) 301 (the JKR relations); DEM Solutions,
 // EDEM Theory Reference Guide, "Hertz-Mindlin with JKR Cohesion" (delta_c, a_c, F_pullout, the
 // Coulomb load); Halley's iteration, the second-order Householder method (A. S. Householder, The

@@ -69,6 +69,20 @@ if(NOT step_output MATCHES "linear_cohesion" OR NOT step_output MATCHES "hertz_m
   message(FATAL_ERROR "tilth plugins does not list both models:\n${step_output}")
 endif()
 
+# tilth_add_plugin(... INSTALL DESTINATION dir): a relative folder is under the plugin project's
+# own install prefix (without DESTINATION the plugin goes to the installed tilth's plugin folder).
+set(own_dir ${WORK_DIR}/own_destination)
+file(WRITE ${own_dir}/CMakeLists.txt
+  "cmake_minimum_required(VERSION 3.25)\nproject(own_destination LANGUAGES CXX)\nfind_package(Tilth 0.1 CONFIG REQUIRED)\n"
+  "tilth_add_plugin(own_cohesion SOURCES ${SOURCE_DIR}/examples/out_of_tree_plugin/linear_cohesion.cpp INSTALL DESTINATION lib/my_plugins)\n")
+run_step("configure a plugin installed to a folder of its own" ${CMAKE_COMMAND} -S ${own_dir} -B ${own_dir}/build
+  -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
+run_step("build it" ${CMAKE_COMMAND} --build ${own_dir}/build -j2)
+run_step("install it" ${CMAKE_COMMAND} --install ${own_dir}/build --prefix ${own_dir}/prefix)
+if(NOT EXISTS ${own_dir}/prefix/lib/my_plugins/tilth_own_cohesion.so)
+  message(FATAL_ERROR "tilth_add_plugin(... INSTALL DESTINATION lib/my_plugins) did not install under the project's prefix")
+endif()
+
 # The embedding example built in `build_dir` finds the installed Hertz-Mindlin plugin next to
 # the installed core; `draft` is the line of its mean draft force.
 function(run_embedding what build_dir)

@@ -140,7 +140,7 @@ class ParameterReader {
   std::vector<bool> used_;
 };
 
-// Effective properties of physics.md.
+// Effective properties of the physics reference (plugins/physics.md in the source tree).
 inline double youngs_modulus(const abi::MaterialProperties& m) { return 2.0 * m.shear_modulus * (1.0 + m.poisson_ratio); }
 inline double effective_youngs_modulus(const abi::MaterialProperties& a, const abi::MaterialProperties& b) {
   return 1.0 / ((1.0 - a.poisson_ratio * a.poisson_ratio) / youngs_modulus(a) +
