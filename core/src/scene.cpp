@@ -384,7 +384,8 @@ Scene read_scene(YAML::Node root, const std::string& name, const fs::path& base,
   if (auto plugins = top.optional("plugins")) {
     for (auto& item : plugins->items()) {
       fs::path file = item.as_text();
-      if (file.is_relative()) file = base / file;
+      // Relative to the scene's folder, made absolute so that a message names where it looked.
+      if (file.is_relative()) file = fs::absolute(base / file);
       try {
         host->load(file);
       } catch (const PluginError& error) {

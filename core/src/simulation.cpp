@@ -491,7 +491,9 @@ struct Simulation::Impl {
       if (!entry) continue;
       const double range = entry->model->interaction_range(largest_radius);
       if (!(range >= 0.0) || !std::isfinite(range))
-        throw Error(fmt::format("contact model '{}' declares an invalid interaction range", entry->model_name));
+        throw Error(fmt::format("contact model '{}' declares an invalid interaction range, {} m (for spheres up to radius {} m; it "
+                                "must be a finite number >= 0)",
+                                entry->model_name, range, largest_radius));
       max_range = std::max(max_range, range);
       range_by_type[type] = range;
     }
@@ -532,6 +534,12 @@ void Simulation::set_interaction(MaterialId a, MaterialId b, const std::string& 
   const abi::PairSetup setup{materials_[a].properties(), materials_[b].properties(), parameters.view()};
   PairInteraction interaction{model, parameters, host_->create_contact_model(model, setup), 0};
   interaction.history_slots = interaction.model->history_slots();
+  // Each contact carries that many doubles: a count in the thousands is a plugin's slip (it would
+  // end in a bare bad_alloc at the first contacts, naming nothing).
+  constexpr std::size_t most_history_slots = 256;
+  if (interaction.history_slots > most_history_slots)
+    throw Error(fmt::format("contact model '{}' asks for {} history slots per contact, more than the {} the core allows", model,
+                            interaction.history_slots, most_history_slots));
   const std::size_t n = materials_.size();
   impl_->pair_table[material_pair(a, b, n)] = interaction;
   impl_->pair_table[material_pair(b, a, n)] = interaction;

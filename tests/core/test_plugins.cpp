@@ -279,6 +279,24 @@ TEST_SUITE("plugins") {
     }
   }
 
+  TEST_CASE("a model asking for absurdly many history slots, or giving a range that is no number, is refused naming it") {
+    auto host = std::make_shared<tilth::PluginHost>();
+    host->load(broken / "fixed_critical_step.so");
+    tilth::Simulation sim(host);
+    const tilth::MaterialId soil = sim.add_material({"soil", 2610.0, 1.15e7, 0.41});
+    tilth::Parameters greedy;
+    greedy.set("critical_step", 1.0).set("history_slots", 1e6);
+    CHECK_THROWS_WITH_AS(sim.set_interaction(soil, soil, "fixed_critical_step", greedy),
+                         doctest::Contains("contact model 'fixed_critical_step' asks for 1000000 history slots per contact, more than the 256"),
+                         tilth::Error);
+    tilth::Parameters no_range;
+    no_range.set("critical_step", 1.0).set("range_not_a_number", 1.0);
+    sim.set_interaction(soil, soil, "fixed_critical_step", no_range);
+    sim.add_particle(tilth::Vec3::Zero(), 1e-3, soil);
+    CHECK_THROWS_WITH_AS(sim.initialise(), doctest::Contains("contact model 'fixed_critical_step' declares an invalid interaction range, nan m"),
+                         tilth::Error);
+  }
+
   TEST_CASE("a NaN critical step is refused even where another material's model gives a number") {
     // Two particle materials: soil's own model gives NaN, soil-clay and clay-clay 1 s. Before,
     // the next model's 1 s replaced the NaN and the run went on.

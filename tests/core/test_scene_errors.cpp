@@ -117,7 +117,7 @@ TEST_SUITE("scene") {
         {"no stop time", "end_time: 0.01", "max_speed: 0.01", {"bad.yaml:6:", "stop", "end_time or max_steps"}},
         {"not YAML", "seed: 3", "seed: [3", {"bad.yaml:", "not valid YAML"}},
         {"missing section", "materials:\n", "materialz:\n", {"bad.yaml:1:1", "missing key 'materials'"}},
-        {"plugin file missing", "seed: 3", "seed: 3\nplugins: [no_such_plugin.so]", {"bad.yaml:2:", "plugins[0]", "no_such_plugin.so", "file not found"}},
+        {"plugin file missing", "seed: 3", "seed: 3\nplugins: [no_such_plugin.so]", {"bad.yaml:2:", "plugins[0]", TILTH_TEST_BINARY_DIR "/no_such_plugin.so", "file not found"}},
         // yaml-cpp keeps both entries of a repeated key; the loader must not pick one silently.
         {"key repeated in a flow mapping", "density: 2610,", "density: 2610, density: 1000,",
          {"bad.yaml:8:25", "materials.soil.density", "given twice", "first at line 8, column 10"}},
