@@ -614,15 +614,12 @@ records:
   TEST_CASE("a measurement record of an unknown experiment is refused, naming the measurement file, the line and the name") {
     const fs::path measurements = work / "inputs" / "misspelt_experiment_measured.yaml";
     fs::create_directories(measurements.parent_path());
-    tilth::calibration::write_text_file(measurements, R"(source: physical
-records:
-  - experiment: repose-funnel
-    observables:
-      repose_angle: {value: 36.03, sd: null, n: 5, unit: deg}
-  - experiment: rod-dropp
-    observables:
-      insertion_depth: {value: 0.01931, sd: null, n: 8, unit: m}
-)");
+    // The funnel's record, then `second` (a record at line 6).
+    const auto write_measurements = [&](const std::string& second) {
+      tilth::calibration::write_text_file(measurements, "source: physical\nrecords:\n  - experiment: repose-funnel\n    observables:\n"
+                                                        "      repose_angle: {value: 36.03, sd: null, n: 5, unit: deg}\n" + second);
+    };
+    write_measurements("  - experiment: rod-dropp\n    observables:\n      insertion_depth: {value: 0.01931, sd: null, n: 8, unit: m}\n");
     const fs::path file = variant("misspelt_experiment", "measurements: ../../../examples/calibration/campaigns/paper_measurements.yaml",
                                   "measurements: " + measurements.string());
     const Result r = calibrate({"run", file.string(), "--out", blocked_output("misspelt_experiment").string(), "--quiet"},
@@ -635,15 +632,7 @@ records:
     CHECK_MESSAGE(r.err.find("rod-drop,") != std::string::npos, r.err);
     // So is an observable its experiment does not report, even of an experiment the campaign
     // does not use (it was matched to nothing, silently).
-    tilth::calibration::write_text_file(measurements, R"(source: physical
-records:
-  - experiment: repose-funnel
-    observables:
-      repose_angle: {value: 36.03, sd: null, n: 5, unit: deg}
-  - experiment: slope-friction
-    observables:
-      sliding_angl: {value: 22.3, sd: 1.0, n: 15, unit: deg}
-)");
+    write_measurements("  - experiment: slope-friction\n    observables:\n      sliding_angl: {value: 22.3, sd: 1.0, n: 15, unit: deg}\n");
     const Result o = calibrate({"run", file.string(), "--out", blocked_output("misspelt_observable").string(), "--quiet"},
                                work / "misspelt_observable.log");
     CHECK(o.status == 1);

@@ -10,6 +10,17 @@
 using tilth::Vec3;
 
 namespace {
+// `count` spheres of 1 mm radius in a 10 cm box.
+tilth::InsertionSettings box_of_spheres(std::size_t count, double rate) {
+  tilth::InsertionSettings settings;
+  settings.region.lower = Vec3::Zero();
+  settings.region.upper = Vec3::Constant(0.1);
+  settings.sizes = tilth::SizeDistribution::fixed(1e-3);
+  settings.count = count;
+  settings.rate = rate;
+  return settings;
+}
+
 std::vector<tilth::abi::NewParticle> emit_all(tilth::abi::ParticleSource& source, double time, std::size_t capacity = 100000) {
   std::vector<tilth::abi::NewParticle> made(capacity);
   const std::size_t n = source.emit(time, tilth::abi::ParticleView{0, nullptr, nullptr}, made.data(), made.size());
@@ -43,13 +54,7 @@ TEST_SUITE("insertion") {
   }
 
   TEST_CASE("the rate decides how many exist at a time") {
-    tilth::InsertionSettings settings;
-    settings.region.lower = Vec3::Zero();
-    settings.region.upper = Vec3::Constant(0.1);
-    settings.sizes = tilth::SizeDistribution::fixed(1e-3);
-    settings.count = 1000;
-    settings.rate = 2000.0;
-    auto source = tilth::make_insertion(settings, 1);
+    auto source = tilth::make_insertion(box_of_spheres(1000, 2000.0), 1);
     std::size_t total = 0;
     std::vector<tilth::abi::NewParticle> buffer(4096);
     for (double t : {0.0, 0.1, 0.25}) {
@@ -62,15 +67,9 @@ TEST_SUITE("insertion") {
   }
 
   TEST_CASE("a rate beyond any integer still creates every particle due") {
-    tilth::InsertionSettings settings;
-    settings.region.lower = Vec3::Zero();
-    settings.region.upper = Vec3::Constant(0.1);
-    settings.sizes = tilth::SizeDistribution::fixed(1e-3);
-    settings.count = 200;
     for (const double rate : {1e25, 1.7e308}) {
       CAPTURE(rate);
-      settings.rate = rate;
-      auto source = tilth::make_insertion(settings, 1);
+      auto source = tilth::make_insertion(box_of_spheres(200, rate), 1);
       std::vector<tilth::abi::NewParticle> buffer(4096);
       CHECK(source->emit(0.0, {0, nullptr, nullptr}, buffer.data(), buffer.size()) == 1);  // one at the start, as any rate
       CHECK(source->emit(1e-5, {0, nullptr, nullptr}, buffer.data(), buffer.size()) == 199);  // 1e20 due: all the rest
