@@ -55,7 +55,7 @@ file(WRITE "${units_dir}/twice.yaml" "source: physical\nrecords:\n  - experiment
                                      "    observables:\n      sliding_angle: {value: 22, sd: 1, n: 1, unit: deg}\n"
                                      "  - experiment: slope-friction\n    conditions: {tilt_rate: 5}\n"
                                      "    observables:\n      sliding_angle: {value: 25, sd: 1, n: 1, unit: deg}\n")
-expect_refused("two records of one observable" "twice.yaml:6: slope-friction/sliding_angle is measured by two records"
+expect_refused("two records of one observable" "twice.yaml:7: slope-friction/sliding_angle is measured by two records"
                ${PROGRAM} diagnose "${units_dir}/twice.yaml" --simulator analytic --out "${units_dir}/twice" --quiet)
 file(READ "${WORK_DIR}/case-003/measurements.yaml" case_measured)
 string(REGEX REPLACE "(repose_angle: {value: [-0-9.e+]+, )sd: [-0-9.e+]+" "\\1sd: null" no_sd "${case_measured}")
